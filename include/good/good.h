@@ -1,0 +1,8 @@
+/* SPDX-License-Identifier: MIT */
+#ifndef GOOD_H
+#define GOOD_H
+/** @file good.h @brief Umbrella header of the good library. */
+#include "good/good_config.h"
+#include "good/good_types.h"
+#include "good/good_geometry.h"
+#endif /* GOOD_H */

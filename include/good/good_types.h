@@ -1,0 +1,85 @@
+/* SPDX-License-Identifier: MIT */
+#ifndef GOOD_TYPES_H
+#define GOOD_TYPES_H
+/**
+ * @file good_types.h
+ * @brief Version, status codes and the value types shared by every stage.
+ *
+ * Units are SI (m, s, rad); time is `int64_t t_us` (microseconds). Frames
+ * follow docs/CONVENTIONS.md: LiDAR / ego x forward, y left, z up; camera
+ * optical z forward, x right, y down; image u right, v down, in pixels.
+ */
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "good/good_config.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Version as 0xMMMMmmmm (littlefs style). */
+#define GOOD_VERSION 0x00000001u
+#define GOOD_VERSION_MAJOR (0xffffu & (GOOD_VERSION >> 16))
+#define GOOD_VERSION_MINOR (0xffffu & (GOOD_VERSION >> 0))
+
+/** Status: < 0 error, 0 ok, > 0 ok with a note (NLopt style). */
+typedef enum good_status {
+    GOOD_OK = 0,
+    GOOD_NOTE_TRUNCATED = 1, /**< more items than capacity: highest scores kept, rest counted */
+    GOOD_NOTE_MAXEVAL = 2,   /**< an iterative solver stopped at its evaluation bound */
+    GOOD_ERR_INVAL = -1,     /**< bad argument or config: a contract violation */
+    GOOD_ERR_RANGE = -2,     /**< input value out of range, NaN or Inf */
+    GOOD_ERR_CAPACITY = -3,  /**< a count above a compile-time capacity */
+    GOOD_ERR_WORKSPACE = -4, /**< caller workspace too small */
+    GOOD_ERR_NUMERIC = -5,   /**< singular or non-finite result */
+    GOOD_ERR_OPTIM = -6,     /**< the optimiser failed */
+    GOOD_ERR_STATE = -7,     /**< call out of order (not initialised, ...) */
+    GOOD_ERR_IO = -8         /**< adapters only */
+} good_status_t;
+
+/** @brief A short constant name for a status ("GOOD_OK", ...); never NULL. */
+const char *good_status_str(good_status_t s);
+
+/** Object classes. Detectors' own ids are mapped onto these in the adapters. */
+typedef enum good_class {
+    GOOD_CLASS_CAR = 0,
+    GOOD_CLASS_PEDESTRIAN = 1,
+    GOOD_CLASS_CYCLIST = 2,
+    GOOD_CLASS_COUNT_BUILTIN = 3
+} good_class_t;
+
+/** Rigid transform `p_to = R * p_from + t`; name instances `T_<to>_<from>`. */
+typedef struct good_pose3 {
+    float R[9]; /**< rotation, row-major */
+    float t[3]; /**< translation (m) */
+} good_pose3_t;
+
+/**
+ * 7-DoF 3D box. The frame is that of the list holding it (the LiDAR frame at
+ * the input of a frame, a fixed frame inside the tracker when ego-motion is
+ * given), so the type carries no frame suffix.
+ */
+typedef struct good_box3d {
+    float center[3]; /**< geometric centre (m) */
+    float size_m[3]; /**< length along the heading, width, height (m), > 0 */
+    float yaw;       /**< heading about +z, counter-clockwise from +x (rad), [-pi, pi) */
+    float score;     /**< detector confidence, detector-specific scale */
+    int16_t class_id; /**< good_class_t or a user class < GOOD_MAX_CLASSES */
+} good_box3d_t;
+
+/** Axis-aligned image box (pixels; pixel (0,0) covers [0,1) x [0,1)). */
+typedef struct good_box2d {
+    float u_min; /**< left (px) */
+    float v_min; /**< top (px) */
+    float u_max; /**< right (px), > u_min */
+    float v_max; /**< bottom (px), > v_min */
+    float score; /**< detector confidence */
+    int16_t class_id; /**< as good_box3d_t::class_id */
+} good_box2d_t;
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GOOD_TYPES_H */

@@ -1,0 +1,232 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Convex-polygon and oriented-rectangle intersection, written once and
+ * included twice by polygon.c: with R = float (suffix _f) and R = double
+ * (suffix _d). The caller defines R, V (vector type), SFX(name), L(literal),
+ * SQRT, SIN, COS, FABS, ISFINITE.
+ */
+
+static R SFX(cross)(V o, V a, V b)
+{
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+static R SFX(area_signed)(const V *p, size_t n)
+{
+    R s = L(0.0);
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const V a = p[i];
+        const V b = p[(i + 1u) % n];
+        s += a.x * b.y - a.y * b.x;
+    }
+    return L(0.5) * s;
+}
+
+/* Keeps the part of polygon in[0..n) on the left of the directed line a->b
+ * (cross >= 0). Writes at most n + 1 vertices into out. */
+static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
+{
+    size_t i, m = 0;
+    if (n == 0u) {
+        return 0u;
+    }
+    for (i = 0; i < n; i++) {
+        const V p = in[i];
+        const V q = in[(i + 1u) % n];
+        const R dp = SFX(cross)(a, b, p);
+        const R dq = SFX(cross)(a, b, q);
+        if (dp >= L(0.0)) {
+            out[m++] = p;
+        }
+        if ((dp >= L(0.0)) != (dq >= L(0.0))) {
+            /* the edge crosses the line: dp and dq have opposite signs, so
+             * dp - dq is not zero */
+            const R t = dp / (dp - dq);
+            V x;
+            x.x = p.x + t * (q.x - p.x);
+            x.y = p.y + t * (q.y - p.y);
+            out[m++] = x;
+        }
+    }
+    return m;
+}
+
+/* Keeps the part of in[0..n) where sign * coord <= h, coord = x (axis 0) or
+ * y (axis 1). The axis-aligned special case of clip_line, cheaper and exact
+ * in the clipped coordinate. */
+static size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R h, V *out)
+{
+    size_t i, m = 0;
+    for (i = 0; i < n; i++) {
+        const V p = in[i];
+        const V q = in[(i + 1u) % n];
+        const R dp = h - sign * (axis == 0 ? p.x : p.y);
+        const R dq = h - sign * (axis == 0 ? q.x : q.y);
+        if (dp >= L(0.0)) {
+            out[m++] = p;
+        }
+        if ((dp >= L(0.0)) != (dq >= L(0.0))) {
+            const R t = dp / (dp - dq);
+            V x;
+            if (axis == 0) {
+                x.x = sign * h;
+                x.y = p.y + t * (q.y - p.y);
+            } else {
+                x.x = p.x + t * (q.x - p.x);
+                x.y = sign * h;
+            }
+            out[m++] = x;
+        }
+    }
+    return m;
+}
+
+/* Area of the intersection of convex p and q, both counter-clockwise. */
+static R SFX(convex_inter_ccw)(const V *p, size_t np, const V *q, size_t nq)
+{
+    V buf[2][2u * GOOD_POLY_MAX_VERTS + 2u];
+    size_t i, n = np;
+    int cur = 0;
+    R a;
+    for (i = 0; i < np; i++) {
+        buf[0][i] = p[i];
+    }
+    for (i = 0; i < nq && n > 0u; i++) {
+        n = SFX(clip_line)(buf[cur], n, q[i], q[(i + 1u) % nq], buf[1 - cur]);
+        cur = 1 - cur;
+    }
+    if (n < 3u) {
+        return L(0.0);
+    }
+    a = SFX(area_signed)(buf[cur], n);
+    return a > L(0.0) ? a : L(0.0);
+}
+
+static good_status_t SFX(convex_inter)(const V *p, size_t np, const V *q, size_t nq, R *area)
+{
+    V pc[GOOD_POLY_MAX_VERTS], qc[GOOD_POLY_MAX_VERTS];
+    size_t i;
+    GOOD_ASSERT_OR_RETURN(area != NULL, GOOD_ERR_INVAL);
+    *area = L(0.0);
+    GOOD_ASSERT_OR_RETURN(p != NULL && q != NULL, GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN(np >= 3u && np <= GOOD_POLY_MAX_VERTS, GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN(nq >= 3u && nq <= GOOD_POLY_MAX_VERTS, GOOD_ERR_INVAL);
+    for (i = 0; i < np; i++) {
+        if (!ISFINITE(p[i].x) || !ISFINITE(p[i].y)) {
+            return GOOD_ERR_RANGE;
+        }
+    }
+    for (i = 0; i < nq; i++) {
+        if (!ISFINITE(q[i].x) || !ISFINITE(q[i].y)) {
+            return GOOD_ERR_RANGE;
+        }
+    }
+    /* bring both to counter-clockwise order */
+    for (i = 0; i < np; i++) {
+        pc[i] = p[i];
+    }
+    if (SFX(area_signed)(pc, np) < L(0.0)) {
+        for (i = 0; i < np; i++) {
+            pc[i] = p[np - 1u - i];
+        }
+    }
+    for (i = 0; i < nq; i++) {
+        qc[i] = q[i];
+    }
+    if (SFX(area_signed)(qc, nq) < L(0.0)) {
+        for (i = 0; i < nq; i++) {
+            qc[i] = q[nq - 1u - i];
+        }
+    }
+    *area = SFX(convex_inter_ccw)(pc, np, qc, nq);
+    return GOOD_OK;
+}
+
+/*
+ * Intersection area of two oriented rectangles given as (cx, cy, l, w, yaw).
+ * Works in a's frame, where a is the axis-aligned [-l/2, l/2] x [-w/2, w/2]:
+ * b's four corners are clipped by four axis-aligned half-planes. Translating
+ * to a's centre first keeps the precision for coordinates of hundreds of
+ * metres.
+ */
+static R SFX(rect_inter)(R acx, R acy, R al, R aw, R ayaw,
+                         R bcx, R bcy, R bl, R bw, R byaw)
+{
+    V buf[2][8];
+    const R dx = bcx - acx, dy = bcy - acy;
+    const R ha = L(0.5) * al, hb = L(0.5) * aw;
+    const R rb = L(0.5) * SQRT(bl * bl + bw * bw);
+    const R ca = COS(ayaw), sa = SIN(ayaw);
+    const R dyaw = byaw - ayaw;
+    const R cb = COS(dyaw), sb = SIN(dyaw);
+    R cx, cy, ex, ey, fx, fy, a;
+    size_t n;
+    /* cheap reject: circumscribed circles apart */
+    if (dx * dx + dy * dy > (rb + SQRT(ha * ha + hb * hb)) * (rb + SQRT(ha * ha + hb * hb))) {
+        return L(0.0);
+    }
+    /* b's centre in a's frame */
+    cx = ca * dx + sa * dy;
+    cy = -sa * dx + ca * dy;
+    /* b's half-axes in a's frame */
+    ex = L(0.5) * bl * cb;
+    ey = L(0.5) * bl * sb;
+    fx = -L(0.5) * bw * sb;
+    fy = L(0.5) * bw * cb;
+    buf[0][0].x = cx + ex + fx;
+    buf[0][0].y = cy + ey + fy;
+    buf[0][1].x = cx - ex + fx;
+    buf[0][1].y = cy - ey + fy;
+    buf[0][2].x = cx - ex - fx;
+    buf[0][2].y = cy - ey - fy;
+    buf[0][3].x = cx + ex - fx;
+    buf[0][3].y = cy + ey - fy;
+    n = SFX(clip_axis)(buf[0], 4u, 0, L(1.0), ha, buf[1]);
+    n = SFX(clip_axis)(buf[1], n, 0, L(-1.0), ha, buf[0]);
+    n = SFX(clip_axis)(buf[0], n, 1, L(1.0), hb, buf[1]);
+    n = SFX(clip_axis)(buf[1], n, 1, L(-1.0), hb, buf[0]);
+    if (n < 3u) {
+        return L(0.0);
+    }
+    a = SFX(area_signed)(buf[0], n);
+    if (a < L(0.0)) {
+        a = L(0.0);
+    }
+    /* rounding cannot push the overlap above the smaller rectangle */
+    if (a > al * aw) {
+        a = al * aw;
+    }
+    if (a > bl * bw) {
+        a = bl * bw;
+    }
+    return a;
+}
+
+static R SFX(clamp01)(R x)
+{
+    if (!(x > L(0.0))) {
+        return L(0.0); /* also maps a NaN to 0 */
+    }
+    return x < L(1.0) ? x : L(1.0);
+}
+
+/* IoU from an intersection and two areas (or volumes), all >= 0, a, b > 0. */
+static R SFX(iou_from)(R inter, R a, R b)
+{
+    const R u = a + b - inter;
+    if (!(u > L(0.0))) {
+        return L(0.0);
+    }
+    return SFX(clamp01)(inter / u);
+}
+
+/* Overlap of the intervals [ca - ha/2, ca + ha/2] and [cb - hb/2, cb + hb/2]. */
+static R SFX(overlap_1d)(R ca, R ha, R cb, R hb)
+{
+    const R lo_a = ca - L(0.5) * ha, hi_a = ca + L(0.5) * ha;
+    const R lo_b = cb - L(0.5) * hb, hi_b = cb + L(0.5) * hb;
+    const R lo = lo_a > lo_b ? lo_a : lo_b;
+    const R hi = hi_a < hi_b ? hi_a : hi_b;
+    return hi > lo ? hi - lo : L(0.0);
+}
