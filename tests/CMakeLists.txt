@@ -29,3 +29,31 @@ endfunction()
 good_add_test(test_core SOURCES test_core.c LIBS good_core_ut LABELS unit)
 good_add_test(test_geometry SOURCES test_geometry.c LIBS good::core LABELS unit)
 good_add_test(test_nomalloc SOURCES test_nomalloc.c LIBS good::core LABELS "unit;nomalloc")
+
+# Host-only checks that run Python (the project's venv, made by tools/install-deps.sh).
+if(NOT CMAKE_CROSSCOMPILING)
+  set(GOOD_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with the tools' requirements")
+  if(NOT EXISTS "${GOOD_PYTHON}")
+    message(FATAL_ERROR "${GOOD_PYTHON} not found: run tools/install-deps.sh first")
+  endif()
+  # 10^6 random pairs and the edge-case table against Shapely (skipped in
+  # sanitizer builds, where it would only be slower).
+  if(NOT GOOD_SANITIZE)
+    add_test(NAME iou_vs_shapely
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_iou_shapely.py
+                     $<TARGET_FILE:good-iou> --pairs 1000000)
+    set_tests_properties(iou_vs_shapely PROPERTIES LABELS integration TIMEOUT 600)
+  endif()
+  add_test(NAME memory_doc
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
+                   $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)
+  set_tests_properties(memory_doc PROPERTIES LABELS unit)
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    # worst-case stack of every public entry point; fails on recursion or
+    # an unbounded frame, or above the budget
+    add_test(NAME stack_report
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/stack_report.py ${PROJECT_BINARY_DIR}
+                     --max-bytes 4096)
+    set_tests_properties(stack_report PROPERTIES LABELS unit)
+  endif()
+endif()

@@ -24,7 +24,7 @@ static void test_nomalloc_guard_counts_malloc_and_free(void **state)
     free(p);
     c = good_heap_guard_end();
     assert_int_equal(c.n_alloc, 3);
-    assert_int_equal(c.n_free, 2);
+    assert_int_equal(c.n_free, 3); /* realloc frees the old block */
     assert_int_equal(c.bytes, 100 + 24 + 300);
 }
 

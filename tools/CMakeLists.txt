@@ -1,1 +1,20 @@
 # SPDX-License-Identifier: MIT
+add_executable(good-iou good_iou.c)
+target_link_libraries(good-iou PRIVATE good::core)
+good_target_warnings(good-iou)
+
+# Geometry benchmark: this kernel against Boost.Geometry on the same pairs
+# (Shapely is timed by tools/bench_iou.py in the same run).
+add_executable(good-bench-iou bench_iou.cpp)
+target_link_libraries(good-bench-iou PRIVATE good::core)
+if(Boost_FOUND)
+  target_link_libraries(good-bench-iou PRIVATE Boost::headers)
+  target_compile_definitions(good-bench-iou PRIVATE GOOD_HAVE_BOOST_GEOMETRY=1)
+endif()
+# -Wno-psabi: the ABI notes that 32-bit ARM builds print for std::vector in Boost
+target_compile_options(good-bench-iou PRIVATE -O2 -Wno-psabi -DBOOST_ALLOW_DEPRECATED_HEADERS)
+
+# Memory report: capacities and the bytes of every public state struct.
+add_executable(good-memreport memreport.c)
+target_link_libraries(good-memreport PRIVATE good::core)
+good_target_warnings(good-memreport)

@@ -5,7 +5,8 @@
 #   host:   compilers, Eigen, NLopt, LCM, libccd, cmocka, can-utils, Boost (benchmark peer)
 #   cross:  aarch64 / armhf gcc, qemu-user, arm64 libraries via multiarch,
 #           arm-none-eabi gcc + newlib for the bare-metal `minimal` build,
-#           Debian's arm64 LCM unpacked into build/sysroot-lcm-arm64 (not multi-arch)
+#           armhf likewise; Debian's arm64 / armhf LCM unpacked into
+#           build/sysroot-lcm-{arm64,armhf} (liblcm-dev is not multi-arch)
 #   python: a venv in .venv with the PyPI tools (shapely, numpy)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,7 +22,10 @@ host_pkgs=(build-essential cmake ninja-build pkg-config git python3 python3-venv
   can-utils libboost-dev
   gcc-aarch64-linux-gnu g++-aarch64-linux-gnu gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf
   qemu-user qemu-user-static gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
-arm64_pkgs=(libnlopt-dev:arm64 libccd-dev:arm64 libcmocka-dev:arm64 libglib2.0-dev:arm64)
+cross_pkgs=()
+for a in arm64 armhf; do
+  cross_pkgs+=(libnlopt-dev:$a libccd-dev:$a libcmocka-dev:$a libglib2.0-dev:$a)
+done
 
 missing() { # prints the packages of "$@" that are not installed
   local p
@@ -30,40 +34,51 @@ missing() { # prints the packages of "$@" that are not installed
   done
 }
 
+aptlog="$(mktemp)"
+trap 'rm -f "$aptlog"' EXIT
+# apt's output goes to a log that is shown only when a command fails
+quiet() { if ! "$@" >"$aptlog" 2>&1; then tail -n 40 "$aptlog"; log "FAILED: $*"; exit 1; fi; }
 updated=0
-apt_update() { if [ "$updated" -eq 0 ]; then log "apt-get update"; $SUDO apt-get update -qq; updated=1; fi; }
+apt_update() { if [ "$updated" -eq 0 ]; then log "apt-get update"; quiet $SUDO apt-get update; updated=1; fi; }
 
-if ! dpkg --print-foreign-architectures | grep -qx arm64; then
-  log "adding the arm64 architecture"
-  $SUDO dpkg --add-architecture arm64
-  updated=0
-fi
+for a in arm64 armhf; do
+  if ! dpkg --print-foreign-architectures | grep -qx "$a"; then
+    log "adding the $a architecture"
+    $SUDO dpkg --add-architecture "$a"
+  fi
+done
 
 need=( $(missing "${host_pkgs[@]}") )
 if [ "${#need[@]}" -gt 0 ]; then
   apt_update
   log "installing: ${need[*]}"
-  $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
+  quiet $SUDO apt-get install -y --no-install-recommends "${need[@]}"
 fi
-need=( $(missing "${arm64_pkgs[@]}") )
+# (installing the :arm64 / :armhf libraries may upgrade the host libc6 to the same revision)
+need=( $(missing "${cross_pkgs[@]}") )
 if [ "${#need[@]}" -gt 0 ]; then
   apt_update
   log "installing: ${need[*]}"
-  $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
+  quiet $SUDO apt-get install -y --no-install-recommends "${need[@]}"
 fi
 
-# LCM for arm64: liblcm-dev is not multi-arch, so unpack it privately.
-lcm_root="$here/build/sysroot-lcm-arm64"
-if [ ! -f "$lcm_root/usr/lib/aarch64-linux-gnu/pkgconfig/lcm.pc" ]; then
-  apt_update
-  log "unpacking arm64 LCM into $lcm_root"
-  tmp="$(mktemp -d)"
-  ( cd "$tmp" && apt-get download liblcm-dev:arm64 liblcm1:arm64 >/dev/null )
-  mkdir -p "$lcm_root"
-  for deb in "$tmp"/*.deb; do dpkg-deb -x "$deb" "$lcm_root"; done
-  sed -i "s|^prefix=.*|prefix=$lcm_root/usr|" "$lcm_root/usr/lib/aarch64-linux-gnu/pkgconfig/lcm.pc"
-  rm -rf "$tmp"
-fi
+# LCM for the ARM targets: liblcm-dev is not multi-arch (its :arm64 package
+# would remove the host one), so unpack the target packages privately.
+for pair in arm64:aarch64-linux-gnu armhf:arm-linux-gnueabihf; do
+  a="${pair%%:*}"; triple="${pair#*:}"
+  lcm_root="$here/build/sysroot-lcm-$a"
+  if [ ! -f "$lcm_root/usr/lib/$triple/pkgconfig/lcm.pc" ]; then
+    apt_update
+    log "unpacking $a LCM into $lcm_root"
+    tmp="$(mktemp -d)"
+    chmod 777 "$tmp"
+    ( cd "$tmp" && quiet apt-get download "liblcm-dev:$a" "liblcm1:$a" )
+    mkdir -p "$lcm_root"
+    for deb in "$tmp"/*.deb; do dpkg-deb -x "$deb" "$lcm_root"; done
+    sed -i "s|^prefix=.*|prefix=$lcm_root/usr|" "$lcm_root/usr/lib/$triple/pkgconfig/lcm.pc"
+    rm -rf "$tmp"
+  fi
+done
 
 # Python tools in a project venv.
 venv="$here/.venv"
@@ -73,6 +88,6 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 if ! "$venv/bin/python" -c "import shapely, numpy" 2>/dev/null; then
   log "pip install -r tools/requirements.txt"
-  "$venv/bin/pip" install -q -r "$here/tools/requirements.txt"
+  quiet "$venv/bin/pip" install -r "$here/tools/requirements.txt"
 fi
 log "ok"

@@ -11,4 +11,6 @@ target_include_directories(good_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 good_library_defaults(good_core)
+# errno is never read: let sqrtf compile to one instruction
+target_compile_options(good_core PRIVATE -fno-math-errno)
 target_link_libraries(good_core PUBLIC m)

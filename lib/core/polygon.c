@@ -11,8 +11,7 @@
 #define SFX(name) name##_f
 #define L(x) ((float)(x))
 #define SQRT sqrtf
-#define SIN sinf
-#define COS cosf
+#define SINCOS good_sincosf
 #define ISFINITE isfinite
 #include "polygon_impl.inc"
 #undef R
@@ -20,25 +19,28 @@
 #undef SFX
 #undef L
 #undef SQRT
-#undef SIN
-#undef COS
+#undef SINCOS
 
 /* ---- double instance ---- */
+static void sincos_d(double a, double *s, double *c)
+{
+    *s = sin(a);
+    *c = cos(a);
+}
+
 #define R double
 #define V good_vec2_d_t
 #define SFX(name) name##_d
 #define L(x) (x)
 #define SQRT sqrt
-#define SIN sin
-#define COS cos
+#define SINCOS sincos_d
 #include "polygon_impl.inc"
 #undef R
 #undef V
 #undef SFX
 #undef L
 #undef SQRT
-#undef SIN
-#undef COS
+#undef SINCOS
 #undef ISFINITE
 
 bool good_box3d_valid(const good_box3d_t *b)

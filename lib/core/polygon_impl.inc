@@ -14,11 +14,9 @@ static R SFX(cross)(V o, V a, V b)
 static R SFX(area_signed)(const V *p, size_t n)
 {
     R s = L(0.0);
-    size_t i;
-    for (i = 0; i < n; i++) {
-        const V a = p[i];
-        const V b = p[(i + 1u) % n];
-        s += a.x * b.y - a.y * b.x;
+    size_t i, j = n - 1u; /* j: the previous vertex (no modulo in the loop) */
+    for (i = 0; i < n; j = i++) {
+        s += p[j].x * p[i].y - p[j].y * p[i].x;
     }
     return L(0.5) * s;
 }
@@ -28,14 +26,16 @@ static R SFX(area_signed)(const V *p, size_t n)
 static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
 {
     size_t i, m = 0;
+    R dq;
     if (n == 0u) {
         return 0u;
     }
+    dq = SFX(cross)(a, b, in[0]);
     for (i = 0; i < n; i++) {
         const V p = in[i];
-        const V q = in[(i + 1u) % n];
-        const R dp = SFX(cross)(a, b, p);
-        const R dq = SFX(cross)(a, b, q);
+        const V q = in[i + 1u < n ? i + 1u : 0u];
+        const R dp = dq;
+        dq = SFX(cross)(a, b, q);
         if (dp >= L(0.0)) {
             out[m++] = p;
         }
@@ -58,11 +58,16 @@ static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
 static size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R h, V *out)
 {
     size_t i, m = 0;
+    R dq;
+    if (n == 0u) {
+        return 0u;
+    }
+    dq = h - sign * (axis == 0 ? in[0].x : in[0].y);
     for (i = 0; i < n; i++) {
         const V p = in[i];
-        const V q = in[(i + 1u) % n];
-        const R dp = h - sign * (axis == 0 ? p.x : p.y);
-        const R dq = h - sign * (axis == 0 ? q.x : q.y);
+        const V q = in[i + 1u < n ? i + 1u : 0u];
+        const R dp = dq;
+        dq = h - sign * (axis == 0 ? q.x : q.y);
         if (dp >= L(0.0)) {
             out[m++] = p;
         }
@@ -93,7 +98,7 @@ static R SFX(convex_inter_ccw)(const V *p, size_t np, const V *q, size_t nq)
         buf[0][i] = p[i];
     }
     for (i = 0; i < nq && n > 0u; i++) {
-        n = SFX(clip_line)(buf[cur], n, q[i], q[(i + 1u) % nq], buf[1 - cur]);
+        n = SFX(clip_line)(buf[cur], n, q[i], q[i + 1u < nq ? i + 1u : 0u], buf[1 - cur]);
         cur = 1 - cur;
     }
     if (n < 3u) {
@@ -156,16 +161,15 @@ static R SFX(rect_inter)(R acx, R acy, R al, R aw, R ayaw,
     V buf[2][8];
     const R dx = bcx - acx, dy = bcy - acy;
     const R ha = L(0.5) * al, hb = L(0.5) * aw;
-    const R rb = L(0.5) * SQRT(bl * bl + bw * bw);
-    const R ca = COS(ayaw), sa = SIN(ayaw);
-    const R dyaw = byaw - ayaw;
-    const R cb = COS(dyaw), sb = SIN(dyaw);
-    R cx, cy, ex, ey, fx, fy, a;
+    const R rr = L(0.5) * SQRT(bl * bl + bw * bw) + SQRT(ha * ha + hb * hb);
+    R ca, sa, cb, sb, cx, cy, ex, ey, fx, fy, a;
     size_t n;
-    /* cheap reject: circumscribed circles apart */
-    if (dx * dx + dy * dy > (rb + SQRT(ha * ha + hb * hb)) * (rb + SQRT(ha * ha + hb * hb))) {
+    /* cheap reject before any trigonometry: circumscribed circles apart */
+    if (dx * dx + dy * dy > rr * rr) {
         return L(0.0);
     }
+    SINCOS(ayaw, &sa, &ca);
+    SINCOS(byaw - ayaw, &sb, &cb);
     /* b's centre in a's frame */
     cx = ca * dx + sa * dy;
     cy = -sa * dx + ca * dy;

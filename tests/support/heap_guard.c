@@ -42,8 +42,10 @@ static void count_free(const void *p)
 }
 
 #if defined(__SANITIZE_ADDRESS__) || defined(GOOD_HEAP_GUARD_SANITIZER)
-/* The sanitizer owns malloc; it calls these hooks on every allocation. */
-#include <sanitizer/allocator_interface.h>
+/* The sanitizer owns malloc; it calls these hooks on every allocation.
+ * (Declared here: gcc 12 ships the runtime but not <sanitizer/allocator_interface.h>.) */
+extern int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void *, size_t),
+                                                     void (*free_hook)(const volatile void *));
 
 static void hook_malloc(const volatile void *p, size_t n)
 {
@@ -90,9 +92,10 @@ void *calloc(size_t n, size_t m)
 
 void *realloc(void *p, size_t n)
 {
-    if (n == 0u && p != NULL) {
-        count_free(p);
-    } else {
+    /* counted as the sanitizers count it: a free of the old block (if any)
+     * and an allocation of the new one (if n > 0) */
+    count_free(p);
+    if (n > 0u || p == NULL) {
         count_alloc(n);
     }
     return __libc_realloc(p, n);

@@ -19,7 +19,7 @@ extern "C" {
 
 typedef struct good_heap_counts {
     size_t n_alloc;  /* malloc, calloc, realloc, posix_memalign, aligned_alloc (incl. new) */
-    size_t n_free;   /* free (incl. delete), realloc to 0 */
+    size_t n_free;   /* free (incl. delete); realloc of a block counts one free and one alloc */
     size_t bytes;    /* bytes requested by the counted allocations */
 } good_heap_counts_t;
 

@@ -1,0 +1,32 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * good-memreport: prints the capacity macros and the bytes of every public
+ * value and state type as the Markdown table that docs/MEMORY.md embeds
+ * (between its memreport markers). tests/check_memory_doc.py fails when the
+ * two differ, so the document cannot drift from the code.
+ */
+#include <stdio.h>
+
+#include "good/good.h"
+
+#define ROW_CAP(name) printf("| `%s` | %ld |\n", #name, (long)(name))
+#define ROW_TYPE(t) printf("| `%s` | %lu |\n", #t, (unsigned long)sizeof(t))
+
+int main(void)
+{
+    printf("| capacity macro | default |\n|---|---|\n");
+    ROW_CAP(GOOD_MAX_CAMERAS);
+    ROW_CAP(GOOD_MAX_BOXES_3D);
+    ROW_CAP(GOOD_MAX_BOXES_2D);
+    ROW_CAP(GOOD_MAX_CLASSES);
+    ROW_CAP(GOOD_MAX_OBJECTS);
+    ROW_CAP(GOOD_MAX_TRACKS);
+    ROW_CAP(GOOD_POLY_MAX_VERTS);
+    printf("\n| type | bytes |\n|---|---|\n");
+    ROW_TYPE(good_box3d_t);
+    ROW_TYPE(good_box2d_t);
+    ROW_TYPE(good_pose3_t);
+    ROW_TYPE(good_box3d_d_t);
+    ROW_TYPE(good_vec2_t);
+    return 0;
+}

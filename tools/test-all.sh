@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The README's test command (and CI's, through .ci/run): installs what is
+# missing, then builds and runs every test configuration:
+#   minimal       bare-metal core with arm-none-eabi-gcc (compile + code size)
+#   host-debug    unit + integration tests (incl. 10^6 pairs against Shapely)
+#   host-asan     the same under ASan + UBSan
+#   aarch64       cross-built, tests under qemu-user
+#   armhf         cross-built (32-bit), tests under qemu-user
+# Ends with one line "all configurations: N passed, N failed".
+set -uo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+bash tools/install-deps.sh || exit 1
+
+jobs="$(nproc)"
+total_pass=0
+total_fail=0
+failed_cfgs=()
+step() { printf '\n==== %s ====\n' "$*"; }
+
+run_cfg() { # run_cfg PRESET [test]
+  local p="$1" out
+  step "$p: configure + build"
+  if ! cmake --preset "$p" >"build/$p.configure.log" 2>&1; then
+    cat "build/$p.configure.log"; failed_cfgs+=("$p(configure)"); total_fail=$((total_fail + 1)); return
+  fi
+  if ! cmake --build --preset "$p" -j "$jobs"; then
+    failed_cfgs+=("$p(build)"); total_fail=$((total_fail + 1)); return
+  fi
+  [ "${2:-}" = test ] || return 0
+  step "$p: ctest"
+  out="$(mktemp)"
+  ctest --preset "$p" -j "$jobs" 2>&1 | tee "$out"
+  local line pass=0 fail=0 n
+  line="$(grep -E 'tests passed, [0-9]+ tests failed out of [0-9]+' "$out" | tail -1)"
+  if [ -n "$line" ]; then
+    fail="$(sed -E 's/.* ([0-9]+) tests failed out of ([0-9]+).*/\1/' <<<"$line")"
+    n="$(sed -E 's/.* tests failed out of ([0-9]+).*/\1/' <<<"$line")"
+    pass=$((n - fail))
+  else
+    fail=1
+  fi
+  rm -f "$out"
+  total_pass=$((total_pass + pass))
+  total_fail=$((total_fail + fail))
+  [ "$fail" -eq 0 ] || failed_cfgs+=("$p")
+}
+
+mkdir -p build
+start=$(date +%s)
+run_cfg minimal
+run_cfg host-debug test
+run_cfg host-asan test
+run_cfg aarch64 test
+run_cfg armhf test
+echo
+echo "elapsed: $(( $(date +%s) - start )) s"
+[ "${#failed_cfgs[@]}" -eq 0 ] || echo "failed configurations: ${failed_cfgs[*]}"
+echo "all configurations: $total_pass passed, $total_fail failed"
+[ "$total_fail" -eq 0 ]
