@@ -30,6 +30,10 @@ good_add_test(test_core SOURCES test_core.c LIBS good_core_ut LABELS unit)
 good_add_test(test_geometry SOURCES test_geometry.c LIBS good::core LABELS unit)
 good_add_test(test_nomalloc SOURCES test_nomalloc.c LIBS good::core LABELS "unit;nomalloc")
 
+# the quick start runs (under qemu too when cross-compiling)
+add_test(NAME example_quickstart COMMAND good-quickstart)
+set_tests_properties(example_quickstart PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BEV IoU 0\\.[0-9]+")
+
 # Host-only checks that run Python (the project's venv, made by tools/install-deps.sh).
 if(NOT CMAKE_CROSSCOMPILING)
   set(GOOD_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with the tools' requirements")
@@ -44,6 +48,10 @@ if(NOT CMAKE_CROSSCOMPILING)
                      $<TARGET_FILE:good-iou> --pairs 1000000)
     set_tests_properties(iou_vs_shapely PROPERTIES LABELS integration TIMEOUT 600)
   endif()
+  add_test(NAME readme_quickstart
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.py
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/examples/quickstart.c)
+  set_tests_properties(readme_quickstart PROPERTIES LABELS unit)
   add_test(NAME memory_doc
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
                    $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)

@@ -46,30 +46,6 @@ double good_wrap_pi_d(double a)
     return r;
 }
 
-void good_sincosf(float a, float *s, float *c)
-{
-    /* pi/2 split in three parts, each exact in float times a small integer */
-    const float p1 = 1.5703125f, p2 = 4.83751296997070312e-4f, p3 = 7.54978995489188216e-8f;
-    float r, z, sr, cr;
-    int q;
-    if (!(fabsf(a) <= 1e5f)) {
-        *s = sinf(a);
-        *c = cosf(a);
-        return;
-    }
-    q = (int)floorf(a * 0.636619772367581343f + 0.5f); /* nearest multiple of pi/2 */
-    r = ((a - (float)q * p1) - (float)q * p2) - (float)q * p3;
-    z = r * r;
-    sr = r + r * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
-    cr = 1.0f - 0.5f * z + z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
-    switch (q & 3) {
-    case 0: *s = sr; *c = cr; break;
-    case 1: *s = cr; *c = -sr; break;
-    case 2: *s = -sr; *c = -cr; break;
-    default: *s = -cr; *c = sr; break;
-    }
-}
-
 /* Signs of the corners in the box frame, see good_box3d_corners(). */
 static const float k_sx[4] = {1.0f, -1.0f, -1.0f, 1.0f};
 static const float k_sy[4] = {1.0f, 1.0f, -1.0f, -1.0f};
@@ -82,7 +58,8 @@ good_status_t good_box3d_footprint(const good_box3d_t *b, good_vec2_t fp[4])
     if (!good_box3d_valid(b)) {
         return GOOD_ERR_RANGE;
     }
-    good_sincosf(b->yaw, &s, &c);
+    c = cosf(b->yaw);
+    s = sinf(b->yaw);
     hl = 0.5f * b->size_m[0];
     hw = 0.5f * b->size_m[1];
     for (k = 0; k < 4; k++) {
@@ -125,7 +102,8 @@ bool good_box3d_contains(const good_box3d_t *b, const float p[3])
     }
     dx = p[0] - b->center[0];
     dy = p[1] - b->center[1];
-    good_sincosf(b->yaw, &s, &c);
+    c = cosf(b->yaw);
+    s = sinf(b->yaw);
     lx = c * dx + s * dy;
     ly = -s * dx + c * dy;
     return fabsf(lx) <= 0.5f * b->size_m[0] && fabsf(ly) <= 0.5f * b->size_m[1];

@@ -28,10 +28,4 @@ extern void mock_assert(const int result, const char *const expression,
         }                             \
     } while (0)
 
-/* sin and cos of a together, in float: Cody-Waite reduction to [-pi/4, pi/4]
- * and minimax polynomials (Cephes sinf / cosf coefficients), about 1 ulp,
- * much cheaper than two libm calls (on newlib too). |a| above 1e5 falls back
- * to libm. NaN / Inf give NaN. */
-void good_sincosf(float a, float *s, float *c);
-
 #endif /* GOOD_CORE_INTERNAL_H */

@@ -55,7 +55,7 @@ static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
 /* Keeps the part of in[0..n) where sign * coord <= h, coord = x (axis 0) or
  * y (axis 1). The axis-aligned special case of clip_line, cheaper and exact
  * in the clipped coordinate. */
-static size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R h, V *out)
+GOOD_HOT_INLINE size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R h, V *out)
 {
     size_t i, m = 0;
     R dq;
@@ -178,6 +178,15 @@ static R SFX(rect_inter)(R acx, R acy, R al, R aw, R ayaw,
     ey = L(0.5) * bl * sb;
     fx = -L(0.5) * bw * sb;
     fy = L(0.5) * bw * cb;
+    /* separating-axis test: most close but disjoint pairs end here, before
+     * any clipping (axes of a, then of b; b's half-axes are e and f) */
+    if (FABS(cx) > ha + FABS(ex) + FABS(fx) || FABS(cy) > hb + FABS(ey) + FABS(fy)) {
+        return L(0.0);
+    }
+    if (FABS(cx * cb + cy * sb) > L(0.5) * bl + ha * FABS(cb) + hb * FABS(sb) ||
+        FABS(-cx * sb + cy * cb) > L(0.5) * bw + ha * FABS(sb) + hb * FABS(cb)) {
+        return L(0.0);
+    }
     buf[0][0].x = cx + ex + fx;
     buf[0][0].y = cy + ey + fy;
     buf[0][1].x = cx - ex + fx;
