@@ -90,7 +90,9 @@ if(GOOD_TOP_LEVEL AND NOT GOOD_MINIMAL)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/good DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS good_core good EXPORT goodTargets
+  # Exported so far: the core (the fusion stages link a private static NLopt
+  # archive whose export is still to be done).
+  install(TARGETS good_core EXPORT goodTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT goodTargets NAMESPACE good:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
   configure_package_config_file(cmake/goodConfig.cmake.in

@@ -30,6 +30,9 @@ good_add_test(test_core SOURCES test_core.c LIBS good_core_ut LABELS unit)
 good_add_test(test_geometry SOURCES test_geometry.c LIBS good::core LABELS unit)
 good_add_test(test_nomalloc SOURCES test_nomalloc.c LIBS good::core LABELS "unit;nomalloc")
 
+good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
+good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
+
 # the quick start runs (under qemu too when cross-compiling)
 add_test(NAME example_quickstart COMMAND good-quickstart)
 set_tests_properties(example_quickstart PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BEV IoU 0\\.[0-9]+")

@@ -18,3 +18,13 @@ target_compile_options(good-bench-iou PRIVATE -O2 -Wno-psabi -DBOOST_ALLOW_DEPRE
 add_executable(good-memreport memreport.c)
 target_link_libraries(good-memreport PRIVATE good::core)
 good_target_warnings(good-memreport)
+
+# KITTI adapters and the fusion harness
+add_library(good_kitti_io STATIC kitti_io.c)
+target_include_directories(good_kitti_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(good_kitti_io PUBLIC good::core m)
+good_target_warnings(good_kitti_io)
+
+add_executable(good-kitti good_kitti.c)
+target_link_libraries(good-kitti PRIVATE good::good good_kitti_io)
+good_target_warnings(good-kitti)

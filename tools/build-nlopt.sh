@@ -16,6 +16,7 @@
 # Output is quiet: logs go to files and are shown only when a step fails.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+self="$here/tools/$(basename "${BASH_SOURCE[0]}")"
 log() { printf '[build-nlopt] %s\n' "$*"; }
 die() { log "FAILED: $*"; exit 1; }
 
@@ -37,6 +38,9 @@ esac
 [ $# -le 1 ] || { echo "usage: $0 [host|aarch64|armhf|all]" >&2; exit 2; }
 
 mkdir -p "$here/build"
+# one run at a time (install-deps.sh and a manual run may overlap)
+exec 9>"$here/build/.nlopt.lock"
+flock 9
 tmplog="$(mktemp)"
 trap 'rm -f "$tmplog"' EXIT
 # quiet LOG CMD...: runs CMD with its output in LOG, shown (tail) on failure
@@ -57,10 +61,12 @@ triple_of() {
 }
 
 # ---------------------------------------------------------------- packages
-missing() { # prints the packages of "$@" that are not installed
-  local p
+missing() { # prints the packages of "$@" that are not installed (one dpkg-query)
+  local have p
+  have=" $(dpkg-query -W -f='${Package} ${Status}\n' "$@" 2>/dev/null \
+    | awk '$NF == "installed" && $(NF-1) == "ok" {print $1}' | tr '\n' ' ') "
   for p in "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+    [[ "$have" == *" $p "* ]] || echo "$p"
   done
 }
 updated=0
@@ -114,7 +120,7 @@ get_source() {
 get_source
 
 # The recipe: what the stamps hash (this script + the unpacked source's dsc).
-recipe_hash="$( { sha256sum "${BASH_SOURCE[0]}"; cat "$src_root"/*.dsc 2>/dev/null; } | sha256sum | cut -c1-16)"
+recipe_hash="$(cat "$self" "$src_root"/*.dsc 2>/dev/null | sha256sum | cut -c1-16)"
 
 # ------------------------------------------------------------------- check
 # check_good ARCHIVE NM LOG: no undefined heap function may remain

@@ -90,4 +90,5 @@ if ! "$venv/bin/python" -c "import shapely, numpy" 2>/dev/null; then
   log "pip install -r tools/requirements.txt"
   quiet "$venv/bin/pip" install -r "$here/tools/requirements.txt"
 fi
+bash "$here/tools/build-nlopt.sh" all
 log "ok"

@@ -79,6 +79,49 @@ typedef struct good_box2d {
     int16_t class_id; /**< as good_box3d_t::class_id */
 } good_box2d_t;
 
+/** Where a fused object came from. */
+typedef enum good_provenance {
+    GOOD_PROV_REFINED = 0, /**< a 3D box matched to a 2D box, refined (or passed through if refine is off) */
+    GOOD_PROV_KEPT = 1,    /**< an unmatched 3D box kept by keep-or-delete */
+    GOOD_PROV_ADDED = 2,   /**< a cuboid built for an unmatched 2D box */
+    GOOD_PROV_TRACKED = 3  /**< a track with no detection this frame */
+} good_provenance_t;
+
+/**
+ * One camera: pixels from the LiDAR frame are `P * T_cam_lidar * p_lidar`.
+ * P is the 3x4 projection of the camera (K padded with a zero column, or
+ * KITTI's P2, whose last column holds the offset to camera 0); T_cam_lidar
+ * takes LiDAR points to this camera's optical frame (for KITTI
+ * R0_rect * Tr_velo_to_cam, the rectified camera-0 frame).
+ */
+typedef struct good_camera {
+    float P[12];              /**< 3x4 row-major projection, camera optical frame -> pixels */
+    good_pose3_t T_cam_lidar; /**< LiDAR -> camera optical frame */
+    float width_px;           /**< image width (px), > 0 */
+    float height_px;          /**< image height (px), > 0 */
+    uint32_t class_mask;      /**< bit c set: this camera's 2D detector reports class c */
+} good_camera_t;
+
+/** The calibration of one rig: up to GOOD_MAX_CAMERAS cameras. */
+typedef struct good_calib {
+    good_camera_t cam[GOOD_MAX_CAMERAS]; /**< cameras 0..n_cameras-1 */
+    uint8_t n_cameras;                   /**< 0..GOOD_MAX_CAMERAS */
+} good_calib_t;
+
+/** A fused object. */
+typedef struct good_object {
+    good_box3d_t box;   /**< the fused box (LiDAR frame); box.score is the fused score in [0, 1] */
+    float score_3d;     /**< normalised score of the 3D input (0 if none) */
+    float score_2d;     /**< score of the 2D input (0 if none) */
+    float match_conf;   /**< matching confidence of the pair (0 if unmatched) */
+    uint8_t provenance; /**< good_provenance_t */
+    int8_t camera;      /**< camera of the 2D input, -1 if none */
+    int16_t idx_3d;     /**< index of the 3D input box in the frame, -1 if none */
+    int16_t idx_2d;     /**< index of the 2D input box in its camera's list, -1 if none */
+    uint8_t refine_status; /**< 0 not refined, 1 refined, 2 refine failed (input box kept) */
+    uint32_t track_id;  /**< 0 when not tracked */
+} good_object_t;
+
 #ifdef __cplusplus
 }
 #endif

@@ -113,18 +113,19 @@ int good_nlopt_arena_init(good_nlopt_arena_t *arena, void *buf, size_t cap)
     }
     addr = (uintptr_t)buf;
     pad = (size_t)((ALIGN - (addr % ALIGN)) % ALIGN);
-    if (cap < pad + 2u * ALIGN) {
+    if (cap < (size_t)GOOD_NLOPT_ARENA_MIN_BYTES) {
         return -1;
     }
     usable = (cap - pad) / ALIGN * ALIGN;
-    /* the message reserve: GOOD_NLOPT_ARENA_MSG_RESERVE, or half of a small buffer */
+    /* the message reserve is always there: without it, an exhausted arena
+     * could make NLopt abort() instead of returning NLOPT_OUT_OF_MEMORY */
     rsv = (size_t)GOOD_NLOPT_ARENA_MSG_RESERVE;
-    if (rsv > usable / 2u) {
-        rsv = usable / 2u / ALIGN * ALIGN;
+    if (usable < rsv + ALIGN) {
+        return -1;
     }
     arena->buf = (unsigned char *)buf + pad;
     arena->cap = usable - rsv;
-    arena->rsv = rsv > 0u ? arena->buf + arena->cap : NULL;
+    arena->rsv = arena->buf + arena->cap;
     arena->rsv_cap = rsv;
     return 0;
 }
@@ -163,21 +164,27 @@ good_nlopt_arena_t *good_nlopt_arena_bound(void)
     return g_bound;
 }
 
-void *good_nlopt_malloc(size_t size)
+/* A new block; a realloc (NLopt's error messages: nlopt_vsprintf) may fall
+ * back to the message reserve when the main region is exhausted. */
+static void *arena_alloc(good_nlopt_arena_t *a, size_t size, int may_use_reserve)
 {
-    good_nlopt_arena_t *a = g_bound;
-    void *p;
-    if (a == NULL) {
-        return NULL;
-    }
-    p = region_alloc(a->buf, a->cap, &a->used, size);
-    if (p == NULL) {
+    void *p = region_alloc(a->buf, a->cap, &a->used, size);
+    if (p != NULL) {
+        note_peak(a);
+    } else if (may_use_reserve && (p = region_alloc(a->rsv, a->rsv_cap, &a->rsv_used, size)) != NULL) {
+        a->n_reserve++;
+    } else {
         a->n_fail++;
         return NULL;
     }
     a->n_alloc++;
-    note_peak(a);
     return p;
+}
+
+void *good_nlopt_malloc(size_t size)
+{
+    good_nlopt_arena_t *a = g_bound;
+    return a != NULL ? arena_alloc(a, size, 0) : NULL;
 }
 
 void *good_nlopt_calloc(size_t count, size_t size)
@@ -204,14 +211,14 @@ void *good_nlopt_realloc(void *ptr, size_t size)
     size_t old, off, copy;
     int valid;
 
+    if (a == NULL) {
+        return NULL;
+    }
     if (ptr == NULL) {
-        return good_nlopt_malloc(size);
+        return arena_alloc(a, size, 1);
     }
     if (size == 0u) { /* as glibc: frees (a no-op here) and returns NULL */
         good_nlopt_free(ptr);
-        return NULL;
-    }
-    if (a == NULL) {
         return NULL;
     }
     old = hdr_size(old_p, &valid);
@@ -230,19 +237,10 @@ void *good_nlopt_realloc(void *ptr, size_t size)
             return ptr;
         }
     }
-    /* move: the main region first, then the message reserve */
-    p = region_alloc(a->buf, a->cap, &a->used, size);
-    if (p != NULL) {
-        note_peak(a);
-    } else {
-        p = region_alloc(a->rsv, a->rsv_cap, &a->rsv_used, size);
-        if (p == NULL) {
-            a->n_fail++;
-            return NULL;
-        }
-        a->n_reserve++;
+    p = arena_alloc(a, size, 1); /* move */
+    if (p == NULL) {
+        return NULL;
     }
-    a->n_alloc++;
     /* Copy what the old block held. A block from before a reset() may have a
      * stale header: never read past the end of the region it lies in. */
     copy = old < size ? old : size;

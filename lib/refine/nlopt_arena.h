@@ -64,8 +64,10 @@ extern "C" {
     (GOOD_NLOPT_ARENA_ALIGN + (((size_t)(bytes) + GOOD_NLOPT_ARENA_ALIGN - 1u) / GOOD_NLOPT_ARENA_ALIGN) * GOOD_NLOPT_ARENA_ALIGN)
 /** Reserve for NLopt's error messages (realloc only, once the main region is exhausted). */
 #define GOOD_NLOPT_ARENA_MSG_RESERVE 512u
+/** The smallest buffer init() accepts (the reserve, one block, alignment slack). */
+#define GOOD_NLOPT_ARENA_MIN_BYTES (GOOD_NLOPT_ARENA_MSG_RESERVE + 2u * GOOD_NLOPT_ARENA_ALIGN)
 /** Upper bound of sizeof(struct nlopt_opt_s) in NLopt 2.7.1 (17 pointers, 13 ints,
- *  5 doubles, each counted as 8 bytes; measured: 232 on x86_64 / aarch64, 160 on armhf). */
+ *  5 doubles, each counted as 8 bytes; measured: 248 on x86_64 and aarch64, 160 on armhf). */
 #define GOOD_NLOPT_OPT_STRUCT_BYTES 280u
 /** BOBYQA's workspace in doubles for n variables and npt = 2n + 1:
  *  (npt+5)(npt+n) + 3n(n+5)/2 (bobyqa.c). */
@@ -102,8 +104,8 @@ typedef struct good_nlopt_arena {
     size_t used;        /* bump offset in the main region */
     size_t base;        /* reset() returns `used` here (set by keep()) */
     size_t peak;        /* highest `used` since init */
-    unsigned char *rsv; /* the message reserve, after the main region */
-    size_t rsv_cap;     /* its size (0 when the buffer was too small) */
+    unsigned char *rsv; /* the message reserve, right after the main region */
+    size_t rsv_cap;     /* its size: GOOD_NLOPT_ARENA_MSG_RESERVE */
     size_t rsv_used;    /* bump offset in the reserve */
     size_t rsv_base;    /* reset() returns `rsv_used` here (set by keep()) */
     size_t n_alloc;     /* blocks handed out since init (malloc, calloc, realloc that moved) */
@@ -113,7 +115,8 @@ typedef struct good_nlopt_arena {
 } good_nlopt_arena_t;
 
 /** Take buf[0, cap) (any alignment) as the arena; the counters start at 0.
- *  Returns 0, or -1 if arena is NULL or the buffer is too small to align. */
+ *  The last GOOD_NLOPT_ARENA_MSG_RESERVE bytes become the message reserve.
+ *  Returns 0, or -1 if arena or buf is NULL or cap < GOOD_NLOPT_ARENA_MIN_BYTES. */
 int good_nlopt_arena_init(good_nlopt_arena_t *arena, void *buf, size_t cap);
 /** Everything allocated so far survives reset() (call after creating the opt). */
 void good_nlopt_arena_keep(good_nlopt_arena_t *arena);

@@ -1,0 +1,156 @@
+/* SPDX-License-Identifier: MIT */
+#ifndef GOOD_PIPELINE_H
+#define GOOD_PIPELINE_H
+/**
+ * @file good_pipeline.h
+ * @brief One frame through the stages: validate, match (per camera),
+ *        refine / keep-or-delete, fused objects and per-frame counters.
+ *
+ * The caller owns the one good_fuser_t (static storage is fine); step does
+ * no heap call. Every input box ends in an output object or in a counter
+ * of good_fuse_stats_t that says why it was dropped:
+ *   n_in_3d = drop_3d_invalid + drop_3d_class + drop_3d_capacity
+ *             + n_refined + n_matched_unrefined + n_kept + n_deleted + drop_3d_output
+ *   n_in_2d = drop_2d_invalid + drop_2d_class + drop_2d_capacity + drop_2d_camera
+ *             + drop_2d_outside + n_matched_2d + n_unmatched_2d
+ */
+#include "good/good_match.h"
+#include "good/good_refine.h"
+#include "good/good_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Mapping of a detector's raw score to [0, 1]. */
+typedef enum good_score_kind {
+    GOOD_SCORE_LINEAR = 0,  /**< clamp((s - offset) / scale, 0, 1) */
+    GOOD_SCORE_LOGISTIC = 1 /**< 1 / (1 + exp(-(s - offset) / scale)) */
+} good_score_kind_t;
+
+typedef struct good_score_map {
+    uint8_t kind; /**< good_score_kind_t */
+    float offset; /**< raw-score offset */
+    float scale;  /**< raw-score scale, > 0 */
+} good_score_map_t;
+
+/** How a refined object's score combines its normalised 3D score s3 and 2D score s2. */
+typedef enum good_score_fuse {
+    GOOD_FUSE_LIDAR = 0,    /**< s3 */
+    GOOD_FUSE_NOISY_OR = 1, /**< 1 - (1 - s3)(1 - s2) */
+    GOOD_FUSE_MEAN = 2,     /**< (s3 + s2) / 2 */
+    GOOD_FUSE_BOOST = 3     /**< s3 + boost (1 - s3) s2: the LiDAR ranking, raised by the camera */
+} good_score_fuse_t;
+
+/** Fuser parameters (every field has a default: good_fuser_config_default). */
+typedef struct good_fuser_config {
+    good_match_config_t match;   /**< matching */
+    good_refine_config_t refine; /**< refinement */
+    bool enable_refine;          /**< refine matched boxes; default true */
+    bool enable_kod;             /**< delete weak unmatched 3D boxes; default true */
+    float kod_threshold[GOOD_MAX_CLASSES]; /**< delete an unmatched box below this normalised score */
+    good_score_map_t score3d;    /**< raw 3D score -> [0, 1] */
+    good_score_map_t score2d;    /**< raw 2D score -> [0, 1] */
+    uint8_t score_fuse;          /**< good_score_fuse_t for refined objects */
+    float score_boost;           /**< for GOOD_FUSE_BOOST, in [0, 1] */
+    float ground_plane[3];       /**< z_ground(x, y) = c0 + c1 x + c2 y (LiDAR frame, m) */
+    float w_near_m;              /**< near plane (m), > 0 */
+    float image_margin_px;       /**< a 3D box is a candidate in a camera when its centre projects within the image grown by this (px) */
+    uint16_t max_boxes_3d;       /**< run-time limit <= GOOD_MAX_BOXES_3D */
+    uint16_t max_boxes_2d;       /**< per camera, <= GOOD_MAX_BOXES_2D */
+    int64_t (*clock_us)(void *ctx); /**< optional monotonic clock for the stage timings (NULL: none) */
+    void *clock_ctx;             /**< passed to clock_us */
+} good_fuser_config_t;
+
+/** The 2D boxes of one camera in one frame. */
+typedef struct good_frame_cam {
+    const good_box2d_t *boxes; /**< raw 2D boxes (untrusted) */
+    size_t n_boxes;
+    bool present;              /**< false: the camera did not deliver this frame */
+} good_frame_cam_t;
+
+/** One frame of input (all untrusted). */
+typedef struct good_frame {
+    int64_t t_us;                 /**< sweep time (us) */
+    const good_box3d_t *boxes3d;  /**< 3D boxes, LiDAR frame, raw scores */
+    size_t n_boxes3d;
+    good_frame_cam_t cam[GOOD_MAX_CAMERAS]; /**< per camera of the calibration */
+    const float *points;          /**< optional LiDAR points x y z intensity (stride 4), LiDAR frame */
+    size_t n_points;
+} good_frame_t;
+
+/** Per-frame counters (see the accounting identity in the file comment). */
+typedef struct good_fuse_stats {
+    uint32_t n_in_3d, n_in_2d;
+    uint32_t drop_3d_invalid;  /**< NaN / Inf, size <= 0 */
+    uint32_t drop_3d_class;    /**< class id outside [0, GOOD_MAX_CLASSES) */
+    uint32_t drop_3d_capacity; /**< over max_boxes_3d (the lowest scores) */
+    uint32_t drop_3d_output;   /**< valid but no room in the output array */
+    uint32_t drop_2d_invalid, drop_2d_class, drop_2d_capacity;
+    uint32_t drop_2d_camera;   /**< boxes for a camera that is not in the calibration (frame.cam beyond n_cameras) */
+    uint32_t drop_2d_outside;  /**< wholly outside the image */
+    uint32_t n_matched;        /**< 3D-2D pairs */
+    uint32_t n_matched_2d;     /**< 2D boxes used by some pair */
+    uint32_t n_unmatched_2d;   /**< valid 2D boxes with no pair (input for the add stage) */
+    uint32_t n_refined;        /**< matched and refined (or passed through with refine off) */
+    uint32_t n_matched_unrefined; /**< matched, refine failed: the detection is output */
+    uint32_t n_kept, n_deleted;
+    uint32_t n_cameras_missing;
+    uint32_t n_out;
+    uint32_t refine_evals;     /**< objective evaluations in this frame */
+    int64_t t_match_us, t_refine_us, t_total_us; /**< with a clock; else 0 */
+} good_fuse_stats_t;
+
+/** The fuser: calibration, stage states and per-frame scratch (transparent for static placement). */
+typedef struct good_fuser {
+    /* ---- internal: do not access; layout may change ---- */
+    const good_fuser_config_t *cfg;
+    good_calib_t calib;
+    float M[GOOD_MAX_CAMERAS][12]; /**< pixels from the LiDAR frame, per camera */
+    good_match_state_t match;
+    good_refine_state_t refine;
+    good_box3d_t b3[GOOD_MAX_BOXES_3D];   /**< validated 3D boxes, normalised scores */
+    int16_t b3_idx[GOOD_MAX_BOXES_3D];    /**< their input indices */
+    good_box2d_t b2[GOOD_MAX_BOXES_2D];   /**< one camera's validated 2D boxes */
+    int16_t b2_idx[GOOD_MAX_BOXES_2D];
+    good_match_cand_t cand[GOOD_MAX_BOXES_3D];
+    good_match_pair_t pairs[GOOD_MAX_BOXES_3D];
+    good_box2d_t best_box2d[GOOD_MAX_BOXES_3D]; /**< per 3D box: its best 2D box over the cameras */
+    float best_conf[GOOD_MAX_BOXES_3D];
+    int8_t best_cam[GOOD_MAX_BOXES_3D];
+    int16_t best_idx2d[GOOD_MAX_BOXES_3D];   /**< its input index */
+    int16_t best_pos2d[GOOD_MAX_BOXES_3D];   /**< its position in that camera's validated list */
+    uint8_t used2d[GOOD_MAX_CAMERAS][GOOD_MAX_BOXES_2D];
+    uint16_t n2d_valid[GOOD_MAX_CAMERAS];
+    uint32_t frames;
+} good_fuser_t;
+
+/** @brief Defaults: the paper's matching and refine weights, KITTI-like score maps. */
+void good_fuser_config_default(good_fuser_config_t *cfg);
+
+/** @brief Check config and calibration; set up the stages. The config is kept by pointer. */
+good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib);
+
+/** @brief Release the stages (no heap is involved; this just invalidates the state). */
+void good_fuser_deinit(good_fuser_t *f);
+
+/**
+ * @brief Fuse one frame.
+ * @param[out] out,out_cap,n_out  fused objects (refined first, then kept), LiDAR frame
+ * @param[out] stats              counters of this frame (may be NULL)
+ * @return GOOD_OK; GOOD_NOTE_TRUNCATED when something was over capacity (counted);
+ *         GOOD_ERR_INVAL for NULL / not initialised.
+ */
+good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_object_t *out, size_t out_cap,
+                              size_t *n_out, good_fuse_stats_t *stats);
+
+/** @brief The 3x4 matrix taking LiDAR points to pixels: P * [R | t]. */
+void good_camera_matrix(const good_camera_t *cam, float M_img_lidar[12]);
+
+/** @brief Normalise a raw score. */
+float good_score_normalise(const good_score_map_t *m, float raw);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GOOD_PIPELINE_H */

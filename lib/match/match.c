@@ -1,0 +1,194 @@
+/* SPDX-License-Identifier: MIT */
+/* Mutual-sided nearest-neighbour probability model, and the one-sided variant. */
+#include <math.h>
+
+#include "good/good_geometry.h"
+#include "good/good_match.h"
+#include "good_core_internal.h"
+
+void good_match_config_default(good_match_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return;
+    }
+    cfg->mode = GOOD_MATCH_MUTUAL;
+    cfg->alpha = 0.5f;
+    cfg->min_dist_px = 0.01f;
+    cfg->gate_rel = 0.0f;
+    cfg->gate_iou = 0.0f;
+    cfg->norm_per_class = true;
+}
+
+good_status_t good_match_init(good_match_state_t *st, const good_match_config_t *cfg)
+{
+    GOOD_ASSERT_OR_RETURN(st != NULL && cfg != NULL, GOOD_ERR_INVAL);
+    st->cfg = NULL;
+    if (cfg->mode != GOOD_MATCH_MUTUAL && cfg->mode != GOOD_MATCH_ONE_SIDED) {
+        return GOOD_ERR_INVAL;
+    }
+    if (!(cfg->alpha > 0.0f) || !(cfg->alpha <= 16.0f) || !(cfg->min_dist_px > 0.0f) ||
+        !isfinite(cfg->min_dist_px) || !isfinite(cfg->gate_rel) || !isfinite(cfg->gate_iou)) {
+        return GOOD_ERR_INVAL;
+    }
+    st->cfg = cfg;
+    return GOOD_OK;
+}
+
+static float centre_dist(const good_match_cand_t *c, const good_box2d_t *b, float dmin)
+{
+    const float du = c->uv_px[0] - 0.5f * (b->u_min + b->u_max);
+    const float dv = c->uv_px[1] - 0.5f * (b->v_min + b->v_max);
+    const float d = sqrtf(du * du + dv * dv);
+    return d > dmin ? d : dmin;
+}
+
+/* The physical gate (both parts optional). */
+static bool gate_ok(const good_match_config_t *cfg, const good_match_cand_t *c, const good_box2d_t *b, float d)
+{
+    if (cfg->gate_rel > 0.0f) {
+        const float du = b->u_max - b->u_min, dv = b->v_max - b->v_min;
+        if (d > cfg->gate_rel * sqrtf(du * du + dv * dv)) {
+            return false;
+        }
+    }
+    if (cfg->gate_iou > 0.0f) {
+        float iou = 0.0f;
+        if (good_iou_2d(&c->rect, b, &iou) < 0 || iou < cfg->gate_iou) {
+            return false;
+        }
+    }
+    return true;
+}
+
+static size_t match_one_sided(good_match_state_t *st, const good_match_cand_t *cands, size_t m,
+                              const good_box2d_t *boxes, size_t n, good_match_pair_t *out)
+{
+    const good_match_config_t *cfg = st->cfg;
+    size_t i, j, k = 0;
+    for (i = 0; i < m; i++) {
+        float best_d = INFINITY, sum = 0.0f;
+        size_t best = n;
+        for (j = 0; j < n; j++) {
+            const float d = centre_dist(&cands[i], &boxes[j], cfg->min_dist_px);
+            if (!cfg->norm_per_class || boxes[j].class_id == cands[i].class_id) {
+                sum += powf(d, -cfg->alpha);
+            }
+            if (boxes[j].class_id == cands[i].class_id && d < best_d && gate_ok(cfg, &cands[i], &boxes[j], d)) {
+                best_d = d;
+                best = j;
+            }
+        }
+        if (best < n) {
+            out[k].cand = (uint16_t)i;
+            out[k].box2d = (uint16_t)best;
+            out[k].conf = powf(best_d, -cfg->alpha) / sum;
+            k++;
+        }
+    }
+    return k;
+}
+
+static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cands, size_t m,
+                           const good_box2d_t *boxes, size_t n, good_match_pair_t *out)
+{
+    const good_match_config_t *cfg = st->cfg;
+    float *w = st->w;
+    size_t i, j, k = 0;
+    for (j = 0; j < n; j++) {
+        st->col[j] = 0.0f;
+        st->used2d[j] = 0;
+    }
+    /* w_ij = d_ij^-a and the row / column sums over every pair */
+    for (i = 0; i < m; i++) {
+        float rs = 0.0f;
+        for (j = 0; j < n; j++) {
+            float v = 0.0f;
+            if (!cfg->norm_per_class || cands[i].class_id == boxes[j].class_id) {
+                v = powf(centre_dist(&cands[i], &boxes[j], cfg->min_dist_px), -cfg->alpha);
+            }
+            w[i * n + j] = v;
+            rs += v;
+            st->col[j] += v;
+        }
+        st->row[i] = rs;
+    }
+    /* conf(i,j) = sqrt(P_i(j) P_j(i)) = w / sqrt(row_i col_j), class- and gate-checked */
+    for (i = 0; i < m; i++) {
+        for (j = 0; j < n; j++) {
+            float c = 0.0f;
+            if (cands[i].class_id == boxes[j].class_id) {
+                const float d = centre_dist(&cands[i], &boxes[j], cfg->min_dist_px);
+                if (gate_ok(cfg, &cands[i], &boxes[j], d)) {
+                    c = w[i * n + j] / sqrtf(st->row[i] * st->col[j]);
+                }
+            }
+            w[i * n + j] = c;
+        }
+    }
+    /* conf(i) and conf(j): what is left for "no match" */
+    for (j = 0; j < n; j++) {
+        st->col[j] = 1.0f;
+    }
+    for (i = 0; i < m; i++) {
+        float r = 1.0f;
+        for (j = 0; j < n; j++) {
+            r -= w[i * n + j];
+            st->col[j] -= w[i * n + j];
+        }
+        st->row[i] = r;
+    }
+    /* a pair matches when it is the maximum of its row and of its column;
+     * exact ties keep the first (one match per row and column) */
+    for (i = 0; i < m; i++) {
+        size_t best = n;
+        float bv = st->row[i];
+        for (j = 0; j < n; j++) {
+            if (w[i * n + j] > bv) {
+                bv = w[i * n + j];
+                best = j;
+            }
+        }
+        if (best == n || st->used2d[best] || !(bv > 0.0f)) {
+            continue;
+        }
+        if (bv < st->col[best]) {
+            continue;
+        }
+        {
+            size_t i2;
+            bool col_max = true;
+            for (i2 = 0; i2 < m && col_max; i2++) {
+                col_max = !(w[i2 * n + best] > bv);
+            }
+            if (!col_max) {
+                continue;
+            }
+        }
+        st->used2d[best] = 1;
+        out[k].cand = (uint16_t)i;
+        out[k].box2d = (uint16_t)best;
+        out[k].conf = bv;
+        k++;
+    }
+    return k;
+}
+
+good_status_t good_match_step(good_match_state_t *st, const good_match_cand_t *cands, size_t m,
+                              const good_box2d_t *boxes, size_t n, good_match_pair_t *out,
+                              size_t out_cap, size_t *n_out)
+{
+    GOOD_ASSERT_OR_RETURN(n_out != NULL, GOOD_ERR_INVAL);
+    *n_out = 0;
+    GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL, GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN((cands != NULL || m == 0u) && (boxes != NULL || n == 0u), GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN(out != NULL || out_cap == 0u, GOOD_ERR_INVAL);
+    if (m > GOOD_MAX_BOXES_3D || n > GOOD_MAX_BOXES_2D || out_cap < m) {
+        return GOOD_ERR_CAPACITY;
+    }
+    if (m == 0u || n == 0u) {
+        return GOOD_OK;
+    }
+    *n_out = st->cfg->mode == GOOD_MATCH_ONE_SIDED ? match_one_sided(st, cands, m, boxes, n, out)
+                                                   : match_mutual(st, cands, m, boxes, n, out);
+    return GOOD_OK;
+}

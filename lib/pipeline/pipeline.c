@@ -1,0 +1,465 @@
+/* SPDX-License-Identifier: MIT */
+/* good_fuser: one frame through validate -> match -> refine / keep-or-delete. */
+#include <math.h>
+#include <string.h>
+
+#include "good/good_geometry.h"
+#include "good/good_pipeline.h"
+#include "good_core_internal.h"
+
+void good_fuser_config_default(good_fuser_config_t *cfg)
+{
+    int c;
+    if (cfg == NULL) {
+        return;
+    }
+    memset(cfg, 0, sizeof *cfg);
+    good_match_config_default(&cfg->match);
+    good_refine_config_default(&cfg->refine);
+    cfg->enable_refine = true;
+    cfg->enable_kod = true;
+    for (c = 0; c < GOOD_MAX_CLASSES; c++) {
+        cfg->kod_threshold[c] = 0.0f;
+    }
+    /* PointRCNN-like raw scores (about -1..16): logistic around 0 */
+    cfg->score3d.kind = GOOD_SCORE_LOGISTIC;
+    cfg->score3d.offset = 0.0f;
+    cfg->score3d.scale = 1.0f;
+    cfg->score2d.kind = GOOD_SCORE_LINEAR;
+    cfg->score2d.offset = 0.0f;
+    cfg->score2d.scale = 1.0f;
+    cfg->score_fuse = GOOD_FUSE_LIDAR;
+    cfg->score_boost = 0.5f;
+    cfg->ground_plane[0] = -1.73f; /* KITTI: the Velodyne is 1.73 m above the road */
+    cfg->w_near_m = 0.1f;
+    cfg->image_margin_px = 0.0f;
+    cfg->max_boxes_3d = GOOD_MAX_BOXES_3D;
+    cfg->max_boxes_2d = GOOD_MAX_BOXES_2D;
+}
+
+void good_camera_matrix(const good_camera_t *cam, float M[12])
+{
+    int r, c;
+    const float *R = cam->T_cam_lidar.R, *t = cam->T_cam_lidar.t;
+    for (r = 0; r < 3; r++) {
+        const float *p = &cam->P[4 * r];
+        for (c = 0; c < 3; c++) {
+            M[4 * r + c] = p[0] * R[c] + p[1] * R[3 + c] + p[2] * R[6 + c];
+        }
+        M[4 * r + 3] = p[0] * t[0] + p[1] * t[1] + p[2] * t[2] + p[3];
+    }
+}
+
+float good_score_normalise(const good_score_map_t *m, float raw)
+{
+    float z;
+    if (!isfinite(raw)) {
+        return 0.0f;
+    }
+    z = (raw - m->offset) / m->scale;
+    if (m->kind == GOOD_SCORE_LOGISTIC) {
+        return 1.0f / (1.0f + expf(-z));
+    }
+    return z < 0.0f ? 0.0f : z > 1.0f ? 1.0f : z;
+}
+
+static bool score_map_ok(const good_score_map_t *m)
+{
+    return (m->kind == GOOD_SCORE_LINEAR || m->kind == GOOD_SCORE_LOGISTIC) && m->scale > 0.0f &&
+           isfinite(m->scale) && isfinite(m->offset);
+}
+
+static bool camera_ok(const good_camera_t *c)
+{
+    int i;
+    float det;
+    const float *P = c->P;
+    for (i = 0; i < 12; i++) {
+        if (!isfinite(c->P[i])) {
+            return false;
+        }
+    }
+    for (i = 0; i < 9; i++) {
+        if (!isfinite(c->T_cam_lidar.R[i])) {
+            return false;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        if (!isfinite(c->T_cam_lidar.t[i])) {
+            return false;
+        }
+    }
+    /* the left 3x3 of P must be invertible (a singular intrinsic matrix is rejected) */
+    det = P[0] * (P[5] * P[10] - P[6] * P[9]) - P[1] * (P[4] * P[10] - P[6] * P[8]) +
+          P[2] * (P[4] * P[9] - P[5] * P[8]);
+    return fabsf(det) > 1e-6f && c->width_px > 0.0f && c->height_px > 0.0f && isfinite(c->width_px) &&
+           isfinite(c->height_px);
+}
+
+good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib)
+{
+    good_status_t st;
+    uint8_t c;
+    int k;
+    GOOD_ASSERT_OR_RETURN(f != NULL && cfg != NULL && calib != NULL, GOOD_ERR_INVAL);
+    memset(f, 0, sizeof *f);
+    if (calib->n_cameras > GOOD_MAX_CAMERAS || cfg->max_boxes_3d > GOOD_MAX_BOXES_3D ||
+        cfg->max_boxes_2d > GOOD_MAX_BOXES_2D || cfg->max_boxes_3d == 0u || cfg->max_boxes_2d == 0u) {
+        return GOOD_ERR_CAPACITY;
+    }
+    if (!score_map_ok(&cfg->score3d) || !score_map_ok(&cfg->score2d) || cfg->score_fuse > GOOD_FUSE_BOOST ||
+        !(cfg->score_boost >= 0.0f && cfg->score_boost <= 1.0f) || !(cfg->w_near_m > 0.0f) ||
+        !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
+        !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2])) {
+        return GOOD_ERR_INVAL;
+    }
+    for (k = 0; k < GOOD_MAX_CLASSES; k++) {
+        if (!isfinite(cfg->kod_threshold[k])) {
+            return GOOD_ERR_INVAL;
+        }
+    }
+    for (c = 0; c < calib->n_cameras; c++) {
+        if (!camera_ok(&calib->cam[c])) {
+            return GOOD_ERR_RANGE;
+        }
+    }
+    if ((st = good_match_init(&f->match, &cfg->match)) < 0) {
+        return st;
+    }
+    if ((st = good_refine_init(&f->refine, &cfg->refine)) < 0) {
+        return st;
+    }
+    f->calib = *calib;
+    for (c = 0; c < calib->n_cameras; c++) {
+        good_camera_matrix(&calib->cam[c], f->M[c]);
+    }
+    f->cfg = cfg;
+    return GOOD_OK;
+}
+
+void good_fuser_deinit(good_fuser_t *f)
+{
+    if (f == NULL) {
+        return;
+    }
+    good_refine_deinit(&f->refine);
+    f->cfg = NULL;
+}
+
+static int64_t now(const good_fuser_config_t *cfg)
+{
+    return cfg->clock_us != NULL ? cfg->clock_us(cfg->clock_ctx) : 0;
+}
+
+/* Keeps the k highest-scoring of n candidates: insertion into a sorted list
+ * (descending score; ties keep the input order). Returns the kept count. */
+static size_t keep_top(float *score, int16_t *idx, size_t kept, size_t cap, float s, int16_t i)
+{
+    size_t pos = kept;
+    if (kept == cap && !(s > score[cap - 1u])) {
+        return kept;
+    }
+    while (pos > 0u && s > score[pos - 1u]) {
+        pos--;
+    }
+    if (kept < cap) {
+        kept++;
+    }
+    memmove(&score[pos + 1u], &score[pos], (kept - 1u - pos) * sizeof *score);
+    memmove(&idx[pos + 1u], &idx[pos], (kept - 1u - pos) * sizeof *idx);
+    score[pos] = s;
+    idx[pos] = i;
+    return kept;
+}
+
+/* Validated, capacity-bounded 3D boxes (highest scores kept), scores normalised. */
+static size_t ingest_3d(good_fuser_t *f, const good_frame_t *in, good_fuse_stats_t *s)
+{
+    const good_fuser_config_t *cfg = f->cfg;
+    float top_score[GOOD_MAX_BOXES_3D];
+    size_t i, kept = 0, n_valid = 0;
+    const size_t cap = cfg->max_boxes_3d;
+    for (i = 0; i < in->n_boxes3d; i++) {
+        const good_box3d_t *b = &in->boxes3d[i];
+        if (!good_box3d_valid(b) || !isfinite(b->score)) {
+            s->drop_3d_invalid++;
+            continue;
+        }
+        if (b->class_id < 0 || b->class_id >= GOOD_MAX_CLASSES) {
+            s->drop_3d_class++;
+            continue;
+        }
+        n_valid++;
+        if (i <= 32767u) { /* indices beyond int16 cannot be reported: counted as capacity */
+            kept = keep_top(top_score, f->b3_idx, kept, cap, b->score, (int16_t)i);
+        }
+    }
+    s->drop_3d_capacity = (uint32_t)(n_valid - kept);
+    for (i = 0; i < kept; i++) {
+        f->b3[i] = in->boxes3d[f->b3_idx[i]];
+        f->b3[i].yaw = good_wrap_pi(f->b3[i].yaw);
+        f->b3[i].score = good_score_normalise(&cfg->score3d, f->b3[i].score);
+        f->best_conf[i] = 0.0f;
+        f->best_cam[i] = -1;
+        f->best_idx2d[i] = -1;
+        f->best_pos2d[i] = -1;
+    }
+    return kept;
+}
+
+/* Validated 2D boxes of camera c, clipped to the image, highest scores kept. */
+static size_t ingest_2d(good_fuser_t *f, uint8_t c, const good_frame_cam_t *fc, good_fuse_stats_t *s)
+{
+    const good_fuser_config_t *cfg = f->cfg;
+    const good_camera_t *cam = &f->calib.cam[c];
+    float top_score[GOOD_MAX_BOXES_2D];
+    size_t i, kept = 0, n_valid = 0;
+    for (i = 0; i < fc->n_boxes; i++) {
+        const good_box2d_t *b = &fc->boxes[i];
+        if (!good_box2d_valid(b) || !isfinite(b->score)) {
+            s->drop_2d_invalid++;
+            continue;
+        }
+        if (b->class_id < 0 || b->class_id >= GOOD_MAX_CLASSES) {
+            s->drop_2d_class++;
+            continue;
+        }
+        if (b->u_max <= 0.0f || b->v_max <= 0.0f || b->u_min >= cam->width_px || b->v_min >= cam->height_px) {
+            s->drop_2d_outside++;
+            continue;
+        }
+        n_valid++;
+        if (i <= 32767u) {
+            kept = keep_top(top_score, f->b2_idx, kept, cfg->max_boxes_2d, b->score, (int16_t)i);
+        }
+    }
+    s->drop_2d_capacity += (uint32_t)(n_valid - kept);
+    for (i = 0; i < kept; i++) {
+        good_box2d_t b = fc->boxes[f->b2_idx[i]];
+        b.u_min = fmaxf(b.u_min, 0.0f);
+        b.v_min = fmaxf(b.v_min, 0.0f);
+        b.u_max = fminf(b.u_max, cam->width_px);
+        b.v_max = fminf(b.v_max, cam->height_px);
+        b.score = good_score_normalise(&cfg->score2d, b.score);
+        f->b2[i] = b;
+    }
+    return kept;
+}
+
+/* 3D candidates of camera c: centre in front and within the image (+ margin). */
+static size_t candidates(good_fuser_t *f, uint8_t c, size_t n3)
+{
+    const good_camera_t *cam = &f->calib.cam[c];
+    const float mg = f->cfg->image_margin_px;
+    size_t i, m = 0;
+    for (i = 0; i < n3; i++) {
+        good_match_cand_t *k = &f->cand[m];
+        uint32_t fl = 0;
+        if (good_project_point(f->M[c], f->cfg->w_near_m, f->b3[i].center, k->uv_px) < 0) {
+            continue; /* behind the camera */
+        }
+        if (k->uv_px[0] < -mg || k->uv_px[1] < -mg || k->uv_px[0] > cam->width_px + mg ||
+            k->uv_px[1] > cam->height_px + mg) {
+            continue;
+        }
+        if (good_project_box3d(f->M[c], f->cfg->w_near_m, &f->b3[i], cam->width_px, cam->height_px, &k->rect,
+                               &fl) < 0) {
+            continue;
+        }
+        k->class_id = f->b3[i].class_id;
+        k->idx = (uint16_t)i;
+        m++;
+    }
+    return m;
+}
+
+/* Could a present camera that reports this class have confirmed the box? */
+static bool confirmable(const good_fuser_t *f, const good_frame_t *in, const good_box3d_t *b)
+{
+    uint8_t c;
+    for (c = 0; c < f->calib.n_cameras; c++) {
+        const good_camera_t *cam = &f->calib.cam[c];
+        float uv[2];
+        if (!in->cam[c].present || !(cam->class_mask & (1u << (unsigned)b->class_id))) {
+            continue;
+        }
+        if (good_project_point(f->M[c], f->cfg->w_near_m, b->center, uv) == GOOD_OK && uv[0] >= 0.0f &&
+            uv[1] >= 0.0f && uv[0] <= cam->width_px && uv[1] <= cam->height_px) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static float fuse_score(const good_fuser_config_t *cfg, float s3, float s2)
+{
+    switch (cfg->score_fuse) {
+    case GOOD_FUSE_NOISY_OR: return 1.0f - (1.0f - s3) * (1.0f - s2);
+    case GOOD_FUSE_MEAN: return 0.5f * (s3 + s2);
+    case GOOD_FUSE_BOOST: return s3 + cfg->score_boost * (1.0f - s3) * s2;
+    default: return s3;
+    }
+}
+
+good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_object_t *out, size_t out_cap,
+                              size_t *n_out, good_fuse_stats_t *stats)
+{
+    good_fuse_stats_t s;
+    const good_fuser_config_t *cfg;
+    size_t n3, i, k = 0;
+    uint8_t c;
+    int64_t t0, t1, t_start;
+    bool truncated;
+    GOOD_ASSERT_OR_RETURN(n_out != NULL, GOOD_ERR_INVAL);
+    *n_out = 0;
+    GOOD_ASSERT_OR_RETURN(f != NULL && f->cfg != NULL && in != NULL, GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN((in->boxes3d != NULL || in->n_boxes3d == 0u) && (out != NULL || out_cap == 0u),
+                          GOOD_ERR_INVAL);
+    cfg = f->cfg;
+    memset(&s, 0, sizeof s);
+    t_start = t0 = now(cfg);
+    s.n_in_3d = (uint32_t)in->n_boxes3d;
+    n3 = ingest_3d(f, in, &s);
+
+    /* match per camera; a 3D box keeps its most confident camera */
+    for (c = 0; c < GOOD_MAX_CAMERAS; c++) {
+        const good_frame_cam_t *fc = &in->cam[c];
+        size_t n2, m, np = 0, p;
+        s.n_in_2d += (uint32_t)fc->n_boxes;
+        f->n2d_valid[c] = 0;
+        memset(f->used2d[c], 0, sizeof f->used2d[c]);
+        if (c >= f->calib.n_cameras) {
+            s.drop_2d_camera += (uint32_t)fc->n_boxes;
+            continue;
+        }
+        if (!fc->present) {
+            s.n_cameras_missing++;
+            s.drop_2d_camera += (uint32_t)fc->n_boxes; /* boxes of an absent camera are not used */
+            continue;
+        }
+        if (fc->boxes == NULL && fc->n_boxes > 0u) {
+            s.drop_2d_invalid += (uint32_t)fc->n_boxes;
+            continue;
+        }
+        n2 = ingest_2d(f, c, fc, &s);
+        f->n2d_valid[c] = (uint16_t)n2;
+        m = candidates(f, c, n3);
+        (void)good_match_step(&f->match, f->cand, m, f->b2, n2, f->pairs, GOOD_MAX_BOXES_3D, &np);
+        for (p = 0; p < np; p++) {
+            const size_t i3 = f->cand[f->pairs[p].cand].idx;
+            if (f->pairs[p].conf > f->best_conf[i3]) {
+                f->best_conf[i3] = f->pairs[p].conf;
+                f->best_cam[i3] = (int8_t)c;
+                f->best_idx2d[i3] = f->b2_idx[f->pairs[p].box2d];
+                f->best_pos2d[i3] = (int16_t)f->pairs[p].box2d;
+                f->best_box2d[i3] = f->b2[f->pairs[p].box2d];
+            }
+        }
+    }
+    t1 = now(cfg);
+    s.t_match_us = t1 - t0;
+
+    /* refined (matched) objects first */
+    for (i = 0; i < n3; i++) {
+        good_object_t *o;
+        if (f->best_cam[i] < 0) {
+            continue;
+        }
+        s.n_matched++;
+        if (k >= out_cap) {
+            s.drop_3d_output++;
+            continue;
+        }
+        o = &out[k++];
+        memset(o, 0, sizeof *o);
+        o->box = f->b3[i];
+        o->score_3d = f->b3[i].score;
+        o->score_2d = f->best_box2d[i].score;
+        o->match_conf = f->best_conf[i];
+        o->provenance = GOOD_PROV_REFINED;
+        o->camera = f->best_cam[i];
+        o->idx_3d = f->b3_idx[i];
+        o->idx_2d = f->best_idx2d[i];
+        o->box.score = fuse_score(cfg, o->score_3d, o->score_2d);
+        if (cfg->enable_refine) {
+            const good_camera_t *cam = &f->calib.cam[o->camera];
+            good_refine_problem_t pr;
+            good_refine_result_t rr;
+            good_status_t rs;
+            pr.det = f->b3[i];
+            pr.box2d = f->best_box2d[i];
+            pr.M_img_lidar = f->M[o->camera];
+            pr.width_px = cam->width_px;
+            pr.height_px = cam->height_px;
+            pr.z_ground = cfg->ground_plane[0] + cfg->ground_plane[1] * pr.det.center[0] +
+                          cfg->ground_plane[2] * pr.det.center[1];
+            rs = good_refine_step(&f->refine, &pr, &rr);
+            s.refine_evals += rr.n_evals;
+            if (rs >= 0) {
+                const float score = o->box.score;
+                o->box = rr.box;
+                o->box.score = score;
+                o->refine_status = 1;
+                s.n_refined++;
+            } else {
+                o->refine_status = 2;
+                s.n_matched_unrefined++;
+            }
+        } else {
+            s.n_refined++;
+        }
+    }
+    t0 = now(cfg);
+    s.t_refine_us = t0 - t1;
+
+    /* unmatched 3D boxes: keep or delete */
+    for (i = 0; i < n3; i++) {
+        good_object_t *o;
+        const good_box3d_t *b = &f->b3[i];
+        if (f->best_cam[i] >= 0) {
+            continue;
+        }
+        if (cfg->enable_kod && b->score < cfg->kod_threshold[b->class_id] && confirmable(f, in, b)) {
+            s.n_deleted++;
+            continue;
+        }
+        if (k >= out_cap) {
+            s.drop_3d_output++;
+            continue;
+        }
+        s.n_kept++;
+        o = &out[k++];
+        memset(o, 0, sizeof *o);
+        o->box = *b;
+        o->score_3d = b->score;
+        o->provenance = GOOD_PROV_KEPT;
+        o->camera = -1;
+        o->idx_3d = f->b3_idx[i];
+        o->idx_2d = -1;
+    }
+    *n_out = k;
+    s.n_out = (uint32_t)k;
+    /* 2D accounting: a 2D box is matched when some 3D box kept it as its best
+     * (one-sided matching may give one 2D box to several 3D boxes) */
+    for (i = 0; i < n3; i++) {
+        if (f->best_cam[i] >= 0) {
+            f->used2d[f->best_cam[i]][f->best_pos2d[i]] = 1;
+        }
+    }
+    for (c = 0; c < f->calib.n_cameras; c++) {
+        uint32_t used = 0;
+        size_t j;
+        for (j = 0; j < f->n2d_valid[c]; j++) {
+            used += f->used2d[c][j];
+        }
+        s.n_matched_2d += used;
+        s.n_unmatched_2d += (uint32_t)f->n2d_valid[c] - used;
+    }
+    s.t_total_us = now(cfg) - t_start;
+    f->frames++;
+    truncated = s.drop_3d_capacity > 0u || s.drop_2d_capacity > 0u || s.drop_3d_output > 0u;
+    if (stats != NULL) {
+        *stats = s;
+    }
+    return truncated ? GOOD_NOTE_TRUNCATED : GOOD_OK;
+}

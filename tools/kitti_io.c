@@ -1,0 +1,305 @@
+/* SPDX-License-Identifier: MIT */
+#include "kitti_io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "good/good_geometry.h"
+
+static int read_key(FILE *f, const char *key, double *v, int n)
+{
+    char line[4096];
+    size_t kl = strlen(key);
+    rewind(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (strncmp(line, key, kl) == 0 && (line[kl] == ':' || line[kl] == ' ')) {
+            char *p = line + kl + 1, *end;
+            int i;
+            for (i = 0; i < n; i++) {
+                v[i] = strtod(p, &end);
+                if (end == p) {
+                    return -1;
+                }
+                p = end;
+            }
+            return 0;
+        }
+    }
+    return -1;
+}
+
+/* 3x4 [A | a] * 3x4 [B | b] as 4x4 with a last row 0 0 0 1 */
+static void compose(const double *A, const double *B, double *C)
+{
+    int r, c;
+    for (r = 0; r < 3; r++) {
+        for (c = 0; c < 4; c++) {
+            C[4 * r + c] = A[4 * r + 0] * B[c] + A[4 * r + 1] * B[4 + c] + A[4 * r + 2] * B[8 + c] +
+                           (c == 3 ? A[4 * r + 3] : 0.0);
+        }
+    }
+}
+
+/* inverse of a rigid-ish 3x4 (general 3x3 inverse, not only a rotation) */
+static void invert(const double *T, double *I)
+{
+    const double a = T[0], b = T[1], c = T[2], d = T[4], e = T[5], f = T[6], g = T[8], h = T[9], k = T[10];
+    const double det = a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g);
+    double R[9];
+    int r;
+    R[0] = (e * k - f * h) / det;
+    R[1] = (c * h - b * k) / det;
+    R[2] = (b * f - c * e) / det;
+    R[3] = (f * g - d * k) / det;
+    R[4] = (a * k - c * g) / det;
+    R[5] = (c * d - a * f) / det;
+    R[6] = (d * h - e * g) / det;
+    R[7] = (b * g - a * h) / det;
+    R[8] = (a * e - b * d) / det;
+    for (r = 0; r < 3; r++) {
+        I[4 * r + 0] = R[3 * r + 0];
+        I[4 * r + 1] = R[3 * r + 1];
+        I[4 * r + 2] = R[3 * r + 2];
+        I[4 * r + 3] = -(R[3 * r + 0] * T[3] + R[3 * r + 1] * T[7] + R[3 * r + 2] * T[11]);
+    }
+}
+
+int kitti_read_calib(const char *path, kitti_calib_t *c)
+{
+    FILE *f = fopen(path, "r");
+    double R0[12] = {0};
+    int ok;
+    if (f == NULL) {
+        perror(path);
+        return -1;
+    }
+    ok = read_key(f, "P2", c->P2, 12) == 0;
+    ok = ok && (read_key(f, "R0_rect", c->R0, 9) == 0 || read_key(f, "R_rect", c->R0, 9) == 0);
+    ok = ok && (read_key(f, "Tr_velo_to_cam", c->Tr, 12) == 0 || read_key(f, "Tr_velo_cam", c->Tr, 12) == 0);
+    fclose(f);
+    if (!ok) {
+        fprintf(stderr, "%s: missing P2, R0_rect or Tr_velo_to_cam\n", path);
+        return -1;
+    }
+    R0[0] = c->R0[0], R0[1] = c->R0[1], R0[2] = c->R0[2];
+    R0[4] = c->R0[3], R0[5] = c->R0[4], R0[6] = c->R0[5];
+    R0[8] = c->R0[6], R0[9] = c->R0[7], R0[10] = c->R0[8];
+    compose(R0, c->Tr, c->T_cam_lidar);
+    invert(c->T_cam_lidar, c->T_lidar_cam);
+    return 0;
+}
+
+static void apply(const double *T, const double p[3], double q[3])
+{
+    int r;
+    for (r = 0; r < 3; r++) {
+        q[r] = T[4 * r] * p[0] + T[4 * r + 1] * p[1] + T[4 * r + 2] * p[2] + T[4 * r + 3];
+    }
+}
+
+static void apply_dir(const double *T, const double p[3], double q[3])
+{
+    int r;
+    for (r = 0; r < 3; r++) {
+        q[r] = T[4 * r] * p[0] + T[4 * r + 1] * p[1] + T[4 * r + 2] * p[2];
+    }
+}
+
+void kitti_cam_to_lidar(const kitti_calib_t *c, const kitti_cam_box_t *k, good_box3d_t *b)
+{
+    /* geometric centre in the camera frame (y points down), then the heading:
+     * rotation_y turns the box's length axis (camera +x at ry = 0) about +y */
+    const double pc[3] = {k->x, k->y - 0.5 * k->h, k->z};
+    const double dc[3] = {cos(k->ry), 0.0, -sin(k->ry)};
+    double pl[3], dl[3];
+    apply(c->T_lidar_cam, pc, pl);
+    apply_dir(c->T_lidar_cam, dc, dl);
+    b->center[0] = (float)pl[0];
+    b->center[1] = (float)pl[1];
+    b->center[2] = (float)pl[2];
+    b->size_m[0] = (float)k->l;
+    b->size_m[1] = (float)k->w;
+    b->size_m[2] = (float)k->h;
+    b->yaw = good_wrap_pi((float)atan2(dl[1], dl[0]));
+}
+
+void kitti_lidar_to_cam(const kitti_calib_t *c, const good_box3d_t *b, kitti_cam_box_t *k)
+{
+    const double pl[3] = {b->center[0], b->center[1], b->center[2]};
+    const double dl[3] = {cos((double)b->yaw), sin((double)b->yaw), 0.0};
+    double pc[3], dc[3];
+    apply(c->T_cam_lidar, pl, pc);
+    apply_dir(c->T_cam_lidar, dl, dc);
+    k->l = b->size_m[0];
+    k->w = b->size_m[1];
+    k->h = b->size_m[2];
+    k->x = pc[0];
+    k->y = pc[1] + 0.5 * k->h;
+    k->z = pc[2];
+    k->ry = (double)good_wrap_pi_d(atan2(-dc[2], dc[0]));
+}
+
+void kitti_camera(const kitti_calib_t *c, float width_px, float height_px, uint32_t class_mask, good_camera_t *cam)
+{
+    int i, r;
+    for (i = 0; i < 12; i++) {
+        cam->P[i] = (float)c->P2[i];
+    }
+    for (r = 0; r < 3; r++) {
+        for (i = 0; i < 3; i++) {
+            cam->T_cam_lidar.R[3 * r + i] = (float)c->T_cam_lidar[4 * r + i];
+        }
+        cam->T_cam_lidar.t[r] = (float)c->T_cam_lidar[4 * r + 3];
+    }
+    cam->width_px = width_px;
+    cam->height_px = height_px;
+    cam->class_mask = class_mask;
+}
+
+static int push(kitti_det_list_t *l, const kitti_det_t *d)
+{
+    if (l->n == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 1024;
+        kitti_det_t *p = realloc(l->d, nc * sizeof *p);
+        if (p == NULL) {
+            return -1;
+        }
+        l->d = p;
+        l->cap = nc;
+    }
+    l->d[l->n++] = *d;
+    return 0;
+}
+
+void kitti_det_list_free(kitti_det_list_t *l)
+{
+    free(l->d);
+    l->d = NULL;
+    l->n = l->cap = 0;
+}
+
+int kitti_read_dets(const char *path, const char *fmt, int16_t class_id, kitti_det_list_t *out, size_t *n_bad)
+{
+    FILE *f = fopen(path, "r");
+    char line[4096];
+    const int is_rrc = strcmp(fmt, "rrc") == 0, is_gnn = strcmp(fmt, "pointgnn") == 0;
+    if (f == NULL) {
+        return 1;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        double v[16];
+        int n = 0;
+        char *p = line, *end;
+        kitti_det_t d;
+        memset(&d, 0, sizeof d);
+        while (n < 16) {
+            while (*p == ' ' || *p == ',' || *p == '\t') {
+                p++;
+            }
+            if (*p == '\0' || *p == '\n' || *p == '\r') {
+                break;
+            }
+            v[n] = strtod(p, &end);
+            if (end == p) {
+                n = -1;
+                break;
+            }
+            n++;
+            p = end;
+        }
+        if (n < 0 || (is_rrc && n != 6) || (!is_rrc && n < 15)) {
+            if (n != 0) {
+                (*n_bad)++;
+            }
+            continue;
+        }
+        d.frame = (int)v[0];
+        if (is_rrc) {
+            d.class_id = class_id;
+            d.box2d[0] = (float)v[1];
+            d.box2d[1] = (float)v[2];
+            d.box2d[2] = (float)v[3];
+            d.box2d[3] = (float)v[4];
+            d.score = (float)v[5];
+        } else {
+            const int t = (int)v[1];
+            d.class_id = (int16_t)(t == 1 ? GOOD_CLASS_PEDESTRIAN : t == 2 ? GOOD_CLASS_CAR : t == 3 ? GOOD_CLASS_CYCLIST : -1);
+            d.box2d[0] = (float)v[2];
+            d.box2d[1] = (float)v[3];
+            d.box2d[2] = (float)v[4];
+            d.box2d[3] = (float)v[5];
+            d.score = (float)v[6];
+            d.cam.h = v[7];
+            d.cam.w = v[8];
+            d.cam.l = v[9];
+            d.cam.x = v[10];
+            d.cam.y = v[11];
+            d.cam.z = v[12];
+            d.cam.ry = is_gnn ? good_wrap_pi_d(v[13] + GOOD_PI_D) : v[13];
+        }
+        if (push(out, &d) != 0) {
+            fclose(f);
+            return -1;
+        }
+    }
+    fclose(f);
+    return 0;
+}
+
+static const char *const k_names[GOOD_CLASS_COUNT_BUILTIN] = {"Car", "Pedestrian", "Cyclist"};
+
+int kitti_class_id(const char *name)
+{
+    int i;
+    for (i = 0; i < GOOD_CLASS_COUNT_BUILTIN; i++) {
+        if (strcmp(name, k_names[i]) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+const char *kitti_class_name(int class_id)
+{
+    return class_id >= 0 && class_id < GOOD_CLASS_COUNT_BUILTIN ? k_names[class_id] : "DontCare";
+}
+
+int kitti_png_size(const char *path, int *w, int *h)
+{
+    unsigned char b[24];
+    FILE *f = fopen(path, "rb");
+    size_t n;
+    if (f == NULL) {
+        return -1;
+    }
+    n = fread(b, 1, sizeof b, f);
+    fclose(f);
+    if (n != sizeof b || memcmp(b + 12, "IHDR", 4) != 0) {
+        return -1;
+    }
+    *w = (b[16] << 24) | (b[17] << 16) | (b[18] << 8) | b[19];
+    *h = (b[20] << 24) | (b[21] << 16) | (b[22] << 8) | b[23];
+    return 0;
+}
+
+int kitti_seq_frames(const char *root, const char *seq)
+{
+    char path[4096], s[64], e[64];
+    int first, last;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/seqmaps/dev.seqmap", root);
+    f = fopen(path, "r");
+    if (f == NULL) {
+        return -1;
+    }
+    while (fscanf(f, "%63s %63s %d %d", s, e, &first, &last) == 4) {
+        if (strcmp(s, seq) == 0) {
+            fclose(f);
+            return last;
+        }
+    }
+    fclose(f);
+    return -1;
+}

@@ -1,0 +1,70 @@
+/* SPDX-License-Identifier: MIT */
+#ifndef GOOD_KITTI_IO_H
+#define GOOD_KITTI_IO_H
+/*
+ * KITTI adapters for the tools (not part of the library): calibration,
+ * detection files of the ../shared/data/kitti_tracking layout, and the
+ * camera <-> LiDAR box conversions. Uses the heap (tools may).
+ */
+#include <stddef.h>
+
+#include "good/good_types.h"
+
+/* KITTI calibration: P2 (3x4), R0_rect (3x3), Tr_velo_to_cam (3x4). */
+typedef struct kitti_calib {
+    double P2[12];
+    double R0[9];
+    double Tr[12];
+    double T_cam_lidar[12]; /* R0 * Tr as 3x4: rectified camera 0 from Velodyne */
+    double T_lidar_cam[12]; /* its inverse */
+} kitti_calib_t;
+
+/* A KITTI camera-frame box: bottom centre x y z (rectified camera 0), h w l, rotation_y. */
+typedef struct kitti_cam_box {
+    double x, y, z, h, w, l, ry;
+} kitti_cam_box_t;
+
+/* One detection read from a file. */
+typedef struct kitti_det {
+    int frame;
+    int16_t class_id; /* good_class_t */
+    float score;      /* raw */
+    kitti_cam_box_t cam;  /* 3D detections */
+    float box2d[4];   /* 2D: x1 y1 x2 y2 (px) */
+} kitti_det_t;
+
+typedef struct kitti_det_list {
+    kitti_det_t *d;
+    size_t n, cap;
+} kitti_det_list_t;
+
+/* Returns 0 or -1 (message on stderr). Accepts the object-style keys (P2:,
+ * R0_rect:, Tr_velo_to_cam:) and the tracking-style ones (R_rect, Tr_velo_cam). */
+int kitti_read_calib(const char *path, kitti_calib_t *c);
+
+/* Appends the detections of one file. fmt: "pointrcnn" (comma-separated,
+ * 15 columns), "pointgnn" (space-separated, rot_y off by pi: corrected),
+ * "rrc" (frame, x1, y1, x2, y2, score; class_id given). A missing file
+ * appends nothing and returns 1; a malformed line is skipped and counted in
+ * *n_bad. Returns 0, 1, or -1 on a read error. */
+int kitti_read_dets(const char *path, const char *fmt, int16_t class_id, kitti_det_list_t *out, size_t *n_bad);
+void kitti_det_list_free(kitti_det_list_t *l);
+
+/* Camera-frame KITTI box <-> good box in the LiDAR frame (geometric centre, yaw about +z). */
+void kitti_cam_to_lidar(const kitti_calib_t *c, const kitti_cam_box_t *k, good_box3d_t *b);
+void kitti_lidar_to_cam(const kitti_calib_t *c, const good_box3d_t *b, kitti_cam_box_t *k);
+
+/* The good camera of P2 with T_cam_lidar = R0 * Tr. */
+void kitti_camera(const kitti_calib_t *c, float width_px, float height_px, uint32_t class_mask, good_camera_t *cam);
+
+/* KITTI class names <-> good_class_t (-1 for others). */
+int kitti_class_id(const char *name);
+const char *kitti_class_name(int class_id);
+
+/* Reads the width and height of a PNG (0 on success). */
+int kitti_png_size(const char *path, int *w, int *h);
+
+/* Frames of a sequence from seqmaps/dev.seqmap (last_exclusive), or -1. */
+int kitti_seq_frames(const char *root, const char *seq);
+
+#endif /* GOOD_KITTI_IO_H */
