@@ -32,6 +32,7 @@ good_add_test(test_nomalloc SOURCES test_nomalloc.c LIBS good::core LABELS "unit
 
 good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
 good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
+good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
 
 # the quick start runs (under qemu too when cross-compiling)
 add_test(NAME example_quickstart COMMAND good-quickstart)

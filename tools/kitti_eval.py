@@ -103,7 +103,9 @@ class Boxes:
 def _boxes_from_columns(seq_idx, types, num):
     """num: (N, 16) float columns frame track trunc occ alpha x1 y1 x2 y2 h w l x y z ry [score]."""
     n = len(types)
-    num = np.asarray(num, dtype=float).reshape(n, -1)
+    num = np.asarray(num, dtype=float)
+    if num.ndim != 2 or len(num) != n:
+        raise ValueError("column array does not match the types")
     score = num[:, 16] if num.shape[1] > 16 else np.ones(n)
     return Boxes(np.full(n, seq_idx, np.int64), num[:, 0].astype(np.int64),
                  np.array([t.lower() for t in types], dtype=object), num[:, 2], num[:, 3].astype(np.int64),

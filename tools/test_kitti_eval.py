@@ -820,3 +820,18 @@ def test_center_distance_agrees_with_nuscenes_devkit(tmp_path):
                     continue
                 md = accumulate(gb, pb, names[cls], center_distance, th)
                 assert mine["ap"][f"{th:g}"] == pytest.approx(100 * calc_ap(md, 0.1, 0.1), abs=1e-9), (cls, th)
+
+
+def test_empty_missing_and_malformed_result_files(tmp_path):
+    gt, det = _one_car_per_frame(10)
+    root, res = make_dataset(str(tmp_path), gt, [])
+    r = ke.evaluate(root, res, classes=("Car",), warn=lambda m: None)
+    assert ap(r) == 0.0 and r["pooled"]["Car"]["center_distance"]["mean"] == 0.0
+    os.remove(os.path.join(res, "0000.txt"))
+    warnings = []
+    r = ke.evaluate(root, res, classes=("Car",), warn=warnings.append)
+    assert ap(r) == 0.0 and "no result file" in warnings[0]
+    with open(os.path.join(res, "0000.txt"), "w") as f:
+        f.write(_line(det[0], False))                       # 17 columns: no score
+    with pytest.raises(ValueError, match="expected 18 columns"):
+        ke.evaluate(root, res, classes=("Car",), warn=lambda m: None)

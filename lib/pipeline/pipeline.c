@@ -16,11 +16,19 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     memset(cfg, 0, sizeof *cfg);
     good_match_config_default(&cfg->match);
     good_refine_config_default(&cfg->refine);
+    /* Without the ground grid the ground is a flat plane, and the paper's
+     * ground residual against it cost 3D AP on the KITTI dev sequences
+     * (Car moderate 89.2 -> 80.2, docs/EVALUATION.md): off by default here;
+     * the paper's weight is refine.w_ground = 2.0. */
+    cfg->refine.w_ground = 0.0f;
     cfg->enable_refine = true;
     cfg->enable_kod = true;
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
         cfg->kod_threshold[c] = 0.0f;
     }
+    /* chosen on the KITTI dev sequences with PointRCNN + RRC (docs/EVALUATION.md) */
+    cfg->kod_threshold[GOOD_CLASS_CAR] = 0.99f;
+    cfg->kod_threshold[GOOD_CLASS_PEDESTRIAN] = 0.95f;
     /* PointRCNN-like raw scores (about -1..16): logistic around 0 */
     cfg->score3d.kind = GOOD_SCORE_LOGISTIC;
     cfg->score3d.offset = 0.0f;
@@ -28,8 +36,8 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     cfg->score2d.kind = GOOD_SCORE_LINEAR;
     cfg->score2d.offset = 0.0f;
     cfg->score2d.scale = 1.0f;
-    cfg->score_fuse = GOOD_FUSE_LIDAR;
-    cfg->score_boost = 0.5f;
+    cfg->score_fuse = GOOD_FUSE_BOOST;
+    cfg->score_boost = 0.75f;
     cfg->ground_plane[0] = -1.73f; /* KITTI: the Velodyne is 1.73 m above the road */
     cfg->w_near_m = 0.1f;
     cfg->image_margin_px = 0.0f;

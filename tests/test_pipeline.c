@@ -1,0 +1,309 @@
+/* SPDX-License-Identifier: MIT */
+/* The fuser: accounting of every input, bad input, several cameras, no heap. */
+#include "good_test.h"
+
+#include <string.h>
+
+#include "good/good_geometry.h"
+#include "good/good_pipeline.h"
+#include "heap_guard.h"
+
+/* camera 0 looks along LiDAR +x, camera 1 45 degrees to the left; 700 px focal, 1240 x 380 */
+static void camera_along(good_camera_t *c, float yaw)
+{
+    const float P[12] = {700, 0, 620, 0, 0, 700, 190, 0, 0, 0, 1, 0};
+    const float cy = cosf(yaw), sy = sinf(yaw);
+    /* optical axes: z_cam = (cy, sy, 0), x_cam = (sy, -cy, 0), y_cam = (0, 0, -1) */
+    const float R[9] = {sy, -cy, 0, 0, 0, -1, cy, sy, 0};
+    memset(c, 0, sizeof *c);
+    memcpy(c->P, P, sizeof P);
+    memcpy(c->T_cam_lidar.R, R, sizeof R);
+    c->width_px = 1240;
+    c->height_px = 380;
+    c->class_mask = (1u << GOOD_CLASS_CAR) | (1u << GOOD_CLASS_PEDESTRIAN);
+}
+
+static good_calib_t g_calib;
+static good_fuser_config_t g_cfg;
+static good_fuser_t g_fuser;
+
+static int setup(void **state)
+{
+    (void)state;
+    memset(&g_calib, 0, sizeof g_calib);
+    camera_along(&g_calib.cam[0], 0.0f);
+    camera_along(&g_calib.cam[1], GOOD_PI_F / 4.0f); /* overlaps camera 0 */
+    g_calib.n_cameras = 2;
+    good_fuser_config_default(&g_cfg);
+    return good_fuser_init(&g_fuser, &g_cfg, &g_calib) == GOOD_OK ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    good_fuser_deinit(&g_fuser);
+    return 0;
+}
+
+static good_box3d_t car(float x, float y, float raw_score)
+{
+    good_box3d_t b = {{x, y, -0.95f}, {4.0f, 1.7f, 1.5f}, 0.1f, raw_score, GOOD_CLASS_CAR};
+    return b;
+}
+
+static good_box2d_t seen(int cam, const good_box3d_t *b)
+{
+    float M[12];
+    good_box2d_t r;
+    uint32_t fl;
+    good_camera_matrix(&g_calib.cam[cam], M);
+    assert_int_equal(good_project_box3d(M, 0.1f, b, 1240, 380, &r, &fl), GOOD_OK);
+    assert_true(fl & GOOD_PROJ_IN_IMAGE);
+    r.score = 0.9f;
+    r.class_id = b->class_id;
+    return r;
+}
+
+static void check_identity(const good_fuse_stats_t *s)
+{
+    assert_int_equal(s->n_in_3d, s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity + s->n_refined +
+                                     s->n_matched_unrefined + s->n_kept + s->n_deleted + s->drop_3d_output);
+    assert_int_equal(s->n_in_2d, s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity + s->drop_2d_camera +
+                                     s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d);
+}
+
+static void test_pipeline_empty_frame_is_fine(void **state)
+{
+    good_frame_t fr;
+    good_object_t out[4];
+    good_fuse_stats_t s;
+    size_t n = 9;
+    (void)state;
+    memset(&fr, 0, sizeof fr);
+    fr.cam[0].present = fr.cam[1].present = true;
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 4, &n, &s), GOOD_OK);
+    assert_int_equal(n, 0);
+    check_identity(&s);
+}
+
+static void test_pipeline_match_refine_keep_delete(void **state)
+{
+    good_box3d_t b3[3];
+    good_box2d_t b2[1];
+    good_frame_t fr;
+    good_object_t out[8];
+    good_fuse_stats_t s;
+    size_t n, k;
+    int n_ref = 0, n_kept = 0;
+    (void)state;
+    b3[0] = car(15, 1, 8.0f);   /* seen by camera 0: matched */
+    b3[1] = car(25, -3, -1.0f); /* in camera 0's view, weak, no 2D box: deleted */
+    b3[2] = car(-20, 0, -1.0f); /* behind both cameras, weak: nobody could confirm it: kept */
+    b2[0] = seen(0, &b3[0]);
+    memset(&fr, 0, sizeof fr);
+    fr.boxes3d = b3;
+    fr.n_boxes3d = 3;
+    fr.cam[0].boxes = b2;
+    fr.cam[0].n_boxes = 1;
+    fr.cam[0].present = true;
+    fr.cam[1].present = true;
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 8, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(s.n_matched, 1);
+    assert_int_equal(s.n_deleted, 1);
+    assert_int_equal(s.n_kept, 1);
+    assert_int_equal(n, 2);
+    for (k = 0; k < n; k++) {
+        if (out[k].provenance == GOOD_PROV_REFINED) {
+            n_ref++;
+            assert_int_equal(out[k].idx_3d, 0);
+            assert_int_equal(out[k].idx_2d, 0);
+            assert_int_equal(out[k].camera, 0);
+            assert_true(out[k].box.score >= out[k].score_3d && out[k].box.score <= 1.0f);
+        } else {
+            n_kept++;
+            assert_int_equal(out[k].provenance, GOOD_PROV_KEPT);
+            assert_int_equal(out[k].idx_3d, 2);
+        }
+    }
+    assert_int_equal(n_ref, 1);
+    assert_int_equal(n_kept, 1);
+    /* camera 0 missing: nothing is deleted on its account */
+    fr.cam[0].present = false;
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 8, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(s.n_deleted, 0);
+    assert_int_equal(s.n_kept, 3);
+    assert_int_equal(s.n_cameras_missing, 1);
+    assert_int_equal(s.drop_2d_camera, 1);
+}
+
+/* A car 30 degrees to the left is in both cameras' views: matched once. */
+static void test_pipeline_two_cameras_match_once(void **state)
+{
+    good_box3d_t b3 = car(14, 8, 8.0f);
+    good_box2d_t b2a = seen(0, &b3), b2b = seen(1, &b3);
+    good_frame_t fr;
+    good_object_t out[4];
+    good_fuse_stats_t s;
+    size_t n;
+    (void)state;
+    memset(&fr, 0, sizeof fr);
+    fr.boxes3d = &b3;
+    fr.n_boxes3d = 1;
+    fr.cam[0].boxes = &b2a;
+    fr.cam[0].n_boxes = 1;
+    fr.cam[0].present = true;
+    fr.cam[1].boxes = &b2b;
+    fr.cam[1].n_boxes = 1;
+    fr.cam[1].present = true;
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 4, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(n, 1);
+    assert_int_equal(s.n_matched, 1);
+    assert_int_equal(s.n_matched_2d, 1);
+    assert_int_equal(s.n_unmatched_2d, 1); /* the other camera's box is left for the add stage */
+}
+
+static void test_pipeline_bad_input_is_counted(void **state)
+{
+    static good_box3d_t b3[300];
+    static good_box2d_t b2[100];
+    good_frame_t fr;
+    static good_object_t out[GOOD_MAX_OBJECTS];
+    good_fuse_stats_t s;
+    size_t n, i;
+    good_status_t st;
+    (void)state;
+    for (i = 0; i < 300; i++) {
+        b3[i] = car(10.0f + (float)(i % 30), -10.0f + (float)(i / 30) * 2.0f, 10.0f + (float)i * 0.01f);
+    }
+    b3[0].center[0] = NAN;
+    b3[1].size_m[1] = -1.0f;
+    b3[2].size_m[2] = 0.0f;
+    b3[3].yaw = INFINITY;
+    b3[4].class_id = 99;
+    b3[5].class_id = -1;
+    b3[6].score = NAN;
+    for (i = 0; i < 100; i++) {
+        good_box2d_t b = {(float)i * 10.0f, 100, (float)i * 10.0f + 30.0f, 160, 0.5f, GOOD_CLASS_CAR};
+        b2[i] = b;
+    }
+    b2[0].u_max = -5.0f;                         /* inverted */
+    b2[1].v_min = NAN;                           /* NaN */
+    b2[2].class_id = 77;                         /* unknown class */
+    b2[3].u_min = 5000.0f, b2[3].u_max = 5100.0f; /* outside the image */
+    memset(&fr, 0, sizeof fr);
+    fr.boxes3d = b3;
+    fr.n_boxes3d = 300; /* over GOOD_MAX_BOXES_3D */
+    fr.cam[0].boxes = b2;
+    fr.cam[0].n_boxes = 100; /* over GOOD_MAX_BOXES_2D */
+    fr.cam[0].present = true;
+    fr.cam[1].present = true;
+    fr.cam[2].boxes = b2; /* camera 2 is not in the calibration */
+    fr.cam[2].n_boxes = 5;
+    st = good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s);
+    assert_int_equal(st, GOOD_NOTE_TRUNCATED);
+    check_identity(&s);
+    assert_int_equal(s.drop_3d_invalid, 5);
+    assert_int_equal(s.drop_3d_class, 2);
+    assert_int_equal(s.drop_3d_capacity, 300 - 7 - GOOD_MAX_BOXES_3D);
+    assert_int_equal(s.drop_2d_invalid, 2);
+    assert_int_equal(s.drop_2d_class, 1);
+    assert_int_equal(s.drop_2d_outside, 1);
+    assert_int_equal(s.drop_2d_camera, 5);
+    print_message("300 3D / 105 2D in: %u matched, %u kept, %u deleted, %u out, %u 2D unmatched\n", s.n_matched,
+                  s.n_kept, s.n_deleted, s.n_out, s.n_unmatched_2d);
+    /* the highest scores were kept: every output's input index is >= 300 - capacity - 1 */
+    for (i = 0; i < n; i++) {
+        assert_true(out[i].idx_3d >= 300 - GOOD_MAX_BOXES_3D - 7);
+        assert_true(isfinite(out[i].box.center[0]) && out[i].box.size_m[0] > 0.0f);
+    }
+    /* a small output array: the rest is counted, not lost */
+    st = good_fuser_step(&g_fuser, &fr, out, 3, &n, &s);
+    assert_int_equal(st, GOOD_NOTE_TRUNCATED);
+    assert_int_equal(n, 3);
+    check_identity(&s);
+    assert_true(s.drop_3d_output > 0u);
+}
+
+static void test_pipeline_bad_calibration_rejected(void **state)
+{
+    good_calib_t c = g_calib;
+    good_fuser_t f;
+    good_fuser_config_t cfg;
+    (void)state;
+    good_fuser_config_default(&cfg);
+    c.cam[1].P[0] = 0.0f;
+    c.cam[1].P[5] = 0.0f; /* singular intrinsics */
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_RANGE);
+    c = g_calib;
+    c.cam[0].T_cam_lidar.t[1] = NAN;
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_RANGE);
+    c = g_calib;
+    c.n_cameras = GOOD_MAX_CAMERAS + 1;
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_CAPACITY);
+    c = g_calib;
+    cfg.max_boxes_3d = GOOD_MAX_BOXES_3D + 1;
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_CAPACITY);
+}
+
+static void test_pipeline_zero_heap_per_frame(void **state)
+{
+    static good_box3d_t b3[40];
+    static good_box2d_t b2[40];
+    static good_object_t out[GOOD_MAX_OBJECTS];
+    good_rng_t r = {5u};
+    good_heap_counts_t c;
+    good_fuse_stats_t s;
+    unsigned long matched = 0;
+    int f, i;
+    (void)state;
+    good_heap_guard_begin();
+    for (f = 0; f < 200; f++) {
+        good_frame_t fr;
+        size_t n, n2 = 0;
+        memset(&fr, 0, sizeof fr);
+        for (i = 0; i < 40; i++) {
+            b3[i] = car((float)good_rng_uniform(&r, 5, 50), (float)good_rng_uniform(&r, -8, 8),
+                        (float)good_rng_uniform(&r, -1, 12));
+            if (i % 2 == 0) {
+                float M[12];
+                uint32_t fl;
+                good_camera_matrix(&g_calib.cam[0], M);
+                if (good_project_box3d(M, 0.1f, &b3[i], 1240, 380, &b2[n2], &fl) == GOOD_OK &&
+                    (fl & GOOD_PROJ_IN_IMAGE)) {
+                    b2[n2].u_min += (float)good_rng_uniform(&r, -5, 5);
+                    b2[n2].score = 0.8f;
+                    b2[n2].class_id = GOOD_CLASS_CAR;
+                    n2++;
+                }
+            }
+        }
+        fr.boxes3d = b3;
+        fr.n_boxes3d = 40;
+        fr.cam[0].boxes = b2;
+        fr.cam[0].n_boxes = n2;
+        fr.cam[0].present = true;
+        fr.cam[1].present = true;
+        (void)good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s);
+        matched += s.n_matched;
+    }
+    c = good_heap_guard_end();
+    print_message("200 frames of 40 boxes: %lu matched, %zu heap calls\n", matched, good_heap_calls(&c));
+    assert_int_equal(good_heap_calls(&c), 0);
+    assert_true(matched > 500u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pipeline_empty_frame_is_fine),
+        cmocka_unit_test(test_pipeline_match_refine_keep_delete),
+        cmocka_unit_test(test_pipeline_two_cameras_match_once),
+        cmocka_unit_test(test_pipeline_bad_input_is_counted),
+        cmocka_unit_test(test_pipeline_bad_calibration_rejected),
+        cmocka_unit_test(test_pipeline_zero_heap_per_frame),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
