@@ -69,3 +69,20 @@ if(NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(stack_report PROPERTIES LABELS unit)
   endif()
 endif()
+
+# NLopt's BOBYQA served by the fixed arena (libnlopt_good.a, allocator renamed):
+# zero heap calls per optimize; the control links Debian's shared libnlopt and
+# must show heap calls, so that the zero is a measured one.
+add_executable(test_nlopt_arena test_nlopt_arena.c ${PROJECT_SOURCE_DIR}/lib/refine/nlopt_arena.c)
+target_include_directories(test_nlopt_arena PRIVATE ${PROJECT_SOURCE_DIR}/lib/refine)
+target_link_libraries(test_nlopt_arena PRIVATE good::nlopt_arena_lib good_test_support good::cmocka m)
+good_target_warnings(test_nlopt_arena)
+add_test(NAME test_nlopt_arena COMMAND test_nlopt_arena)
+set_tests_properties(test_nlopt_arena PROPERTIES LABELS "unit;nomalloc")
+
+add_executable(test_nlopt_arena_control test_nlopt_arena.c)
+target_compile_definitions(test_nlopt_arena_control PRIVATE GOOD_TEST_NLOPT_CONTROL)
+target_link_libraries(test_nlopt_arena_control PRIVATE NLopt::nlopt good_test_support good::cmocka m)
+good_target_warnings(test_nlopt_arena_control)
+add_test(NAME test_nlopt_arena_control COMMAND test_nlopt_arena_control)
+set_tests_properties(test_nlopt_arena_control PROPERTIES LABELS "unit;nomalloc")

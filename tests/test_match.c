@@ -43,14 +43,18 @@ static void test_match_lone_pair_matches_at_any_distance(void **state)
     good_match_pair_t out[4];
     size_t n;
     (void)state;
+    g_cfg.gate_iou = 0.0f; /* the paper's model, no physical gate */
     assert_int_equal(good_match_step(&g_st, &c, 1, &b, 1, out, 4, &n), GOOD_OK);
     assert_int_equal(n, 1);
     good_assert_near_d(out[0].conf, 1.0, 1e-6);
-    /* the physical gate refuses it */
+    /* each physical gate refuses it */
     g_cfg.gate_rel = 1.0f;
     assert_int_equal(good_match_step(&g_st, &c, 1, &b, 1, out, 4, &n), GOOD_OK);
     assert_int_equal(n, 0);
     g_cfg.gate_rel = 0.0f;
+    g_cfg.gate_iou = 0.1f;
+    assert_int_equal(good_match_step(&g_st, &c, 1, &b, 1, out, 4, &n), GOOD_OK);
+    assert_int_equal(n, 0);
 }
 
 /* Two 3D and two 2D boxes, each 2D box near one 3D box: the mutual model
@@ -76,6 +80,21 @@ static void test_match_two_by_two_exact(void **state)
     assert_int_equal(out[1].box2d, 1);
     good_assert_near_d(out[0].conf, c00, 1e-5);
     good_assert_near_d(out[1].conf, c11, 1e-5);
+}
+
+/* A gated pair takes no probability mass: the true pair still matches next to
+ * a far 2D box of the same class that the gate removes. */
+static void test_match_gate_removes_mass_before_normalising(void **state)
+{
+    good_match_cand_t c = cand(100, 100, 0);
+    good_box2d_t b[3] = {box(104, 100, 0), box(400, 100, 0), box(700, 100, 0)};
+    good_match_pair_t out[4];
+    size_t n;
+    (void)state;
+    assert_int_equal(good_match_step(&g_st, &c, 1, b, 3, out, 4, &n), GOOD_OK);
+    assert_int_equal(n, 1);
+    assert_int_equal(out[0].box2d, 0);
+    good_assert_near_d(out[0].conf, 1.0, 1e-6); /* the only candidate left */
 }
 
 static void test_match_class_gate_blocks_other_class(void **state)
@@ -192,6 +211,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_match_lone_pair_matches_at_any_distance),
         cmocka_unit_test(test_match_two_by_two_exact),
+        cmocka_unit_test(test_match_gate_removes_mass_before_normalising),
         cmocka_unit_test(test_match_class_gate_blocks_other_class),
         cmocka_unit_test(test_match_coincident_centres_are_finite),
         cmocka_unit_test(test_match_one_sided_shares_a_2d_box),

@@ -67,7 +67,7 @@ static good_box2d_t seen(int cam, const good_box3d_t *b)
 static void check_identity(const good_fuse_stats_t *s)
 {
     assert_int_equal(s->n_in_3d, s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity + s->n_refined +
-                                     s->n_matched_unrefined + s->n_kept + s->n_deleted + s->drop_3d_output);
+                                     s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_deleted + s->drop_3d_output);
     assert_int_equal(s->n_in_2d, s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity + s->drop_2d_camera +
                                      s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d);
 }

@@ -28,3 +28,11 @@ good_target_warnings(good_kitti_io)
 add_executable(good-kitti good_kitti.c)
 target_link_libraries(good-kitti PRIVATE good::good good_kitti_io)
 good_target_warnings(good-kitti)
+
+add_executable(good-bench-fusion bench_fusion.c)
+target_link_libraries(good-bench-fusion PRIVATE good::good good_kitti_io)
+good_target_warnings(good-bench-fusion)
+
+add_executable(good-multicam multicam.c)
+target_link_libraries(good-multicam PRIVATE good::good m)
+good_target_warnings(good-multicam)

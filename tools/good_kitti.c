@@ -28,7 +28,7 @@ static void usage(void)
     fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n"
           "  stage switches: --no-kod --no-refine --no-add --no-track --baseline (every stage off)\n"
           "  --matching one-sided|mutual   (default mutual)\n"
-          "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --vars MASK (7-bit)\n"
+          "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
           "              --kod-thr CLASS=T (normalised score; repeatable)  --w-ground W  --w-ratio W\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL\n"
@@ -51,7 +51,7 @@ typedef struct totals {
 #define STAT_FIELDS(X)                                                                                       \
     X(n_in_3d) X(n_in_2d) X(drop_3d_invalid) X(drop_3d_class) X(drop_3d_capacity) X(drop_3d_output)      \
     X(drop_2d_invalid) X(drop_2d_class) X(drop_2d_capacity) X(drop_2d_camera) X(drop_2d_outside)          \
-    X(n_matched) X(n_matched_2d) X(n_unmatched_2d) X(n_refined) X(n_matched_unrefined) X(n_kept)          \
+    X(n_matched) X(n_matched_2d) X(n_unmatched_2d) X(n_refined) X(n_matched_unrefined) X(n_refine_skipped) X(n_kept)          \
     X(n_deleted) X(n_cameras_missing) X(n_out) X(refine_evals)
 
 static void add_stats(totals_t *t, const good_fuse_stats_t *s)
@@ -97,15 +97,12 @@ int main(int argc, char **argv)
     static good_fuser_config_t cfg;
     good_calib_t calib;
     kitti_calib_t kc;
-    kitti_det_list_t d3 = {0}, d2 = {0};
-    size_t n_bad = 0, i3 = 0, i2 = 0;
-    int i, n_frames, frame, quiet = 0, img_w = 1242, img_h = 375;
-    char path[4096];
+    kitti_seq_t ks;
+    int i, n_frames, frame, quiet = 0, img_w, img_h;
     FILE *out;
     totals_t tot;
     double us_total = 0.0, us_max = 0.0;
     good_status_t st;
-    static const char *const cls3[3] = {"Car", "Pedestrian", "Cyclist"};
 
     good_fuser_config_default(&cfg);
     cfg.clock_us = clock_us;
@@ -133,6 +130,7 @@ int main(int argc, char **argv)
         else if (ARG("--gate-rel")) cfg.match.gate_rel = strtof(v, NULL);
         else if (ARG("--gate-iou")) cfg.match.gate_iou = strtof(v, NULL);
         else if (ARG("--maxeval")) cfg.refine.maxeval = (uint16_t)atoi(v);
+        else if (ARG("--max-refine")) cfg.max_refine = (uint16_t)atoi(v);
         else if (ARG("--vars")) cfg.refine.var_mask = (uint8_t)strtol(v, NULL, 0);
         else if (ARG("--w-ground")) cfg.refine.w_ground = strtof(v, NULL);
         else if (ARG("--w-ratio")) cfg.refine.w_ratio = strtof(v, NULL);
@@ -171,36 +169,14 @@ int main(int argc, char **argv)
         cfg.score3d.offset = 10.0f;
         cfg.score3d.scale = 10.0f;
     }
-    snprintf(path, sizeof path, "%s/training/calib/%s.txt", root, seq);
-    if (kitti_read_calib(path, &kc) != 0) {
+    if (kitti_seq_load(root, seq, det3d, det2d, &ks) != 0) {
         return 1;
     }
-    snprintf(path, sizeof path, "%s/training/image_02/%s/000000.png", root, seq);
-    (void)kitti_png_size(path, &img_w, &img_h); /* else KITTI's usual 1242 x 375 */
-    memset(&calib, 0, sizeof calib);
-    calib.n_cameras = 1;
-    kitti_camera(&kc, (float)img_w, (float)img_h, (1u << GOOD_CLASS_CAR) | (1u << GOOD_CLASS_PEDESTRIAN),
-                 &calib.cam[0]);
-    n_frames = kitti_seq_frames(root, seq);
-    if (n_frames < 0) {
-        fprintf(stderr, "good-kitti: sequence %s not in %s/seqmaps/dev.seqmap\n", seq, root);
-        return 1;
-    }
-    for (i = 0; i < 3; i++) {
-        if (strcmp(det3d, "pointgnn") == 0 && i > 0) {
-            break; /* Point-GNN: Car only */
-        }
-        snprintf(path, sizeof path, "%s/detections/%s/%s/%s.txt", root, det3d, cls3[i], seq);
-        if (kitti_read_dets(path, det3d, (int16_t)i, &d3, &n_bad) < 0) {
-            return 1;
-        }
-    }
-    for (i = 0; i < 2; i++) {
-        snprintf(path, sizeof path, "%s/detections/%s/%s/%s.txt", root, det2d, cls3[i], seq);
-        if (kitti_read_dets(path, "rrc", (int16_t)i, &d2, &n_bad) < 0) {
-            return 1;
-        }
-    }
+    kc = ks.calib;
+    calib = ks.good_calib;
+    img_w = ks.img_w;
+    img_h = ks.img_h;
+    n_frames = ks.n_frames;
     if ((st = good_fuser_init(&fuser, &cfg, &calib)) < 0) {
         fprintf(stderr, "good-kitti: good_fuser_init: %s\n", good_status_str(st));
         return 1;
@@ -211,96 +187,45 @@ int main(int argc, char **argv)
         return 1;
     }
     memset(&tot, 0, sizeof tot);
-    {
-        /* detections grouped by frame (the files are sorted by frame within a class) */
-        static good_box3d_t b3[4096];
-        static int b3_src[4096];
-        static good_box2d_t b2[4096];
+    for (frame = 0; frame < n_frames; frame++) {
         static good_object_t objs[GOOD_MAX_OBJECTS];
-        size_t k;
-        int *order3 = calloc(d3.n + 1, sizeof *order3), *order2 = calloc(d2.n + 1, sizeof *order2);
-        /* stable sort indices by frame */
-        for (k = 0; k < d3.n; k++) order3[k] = (int)k;
-        for (k = 0; k < d2.n; k++) order2[k] = (int)k;
-        for (k = 1; k < d3.n; k++) {
-            int x = order3[k];
-            size_t j = k;
-            while (j > 0 && d3.d[order3[j - 1]].frame > d3.d[x].frame) { order3[j] = order3[j - 1]; j--; }
-            order3[j] = x;
+        good_frame_t fr;
+        good_fuse_stats_t s;
+        size_t no = 0, k;
+        int64_t t0, t1;
+        memset(&fr, 0, sizeof fr);
+        fr.t_us = (int64_t)frame * 100000; /* 10 Hz */
+        fr.boxes3d = ks.b3 + ks.off3[frame];
+        fr.n_boxes3d = ks.off3[frame + 1] - ks.off3[frame];
+        fr.cam[0].boxes = ks.b2 + ks.off2[frame];
+        fr.cam[0].n_boxes = ks.off2[frame + 1] - ks.off2[frame];
+        fr.cam[0].present = true;
+        t0 = clock_us(NULL);
+        st = good_fuser_step(&fuser, &fr, objs, GOOD_MAX_OBJECTS, &no, &s);
+        t1 = clock_us(NULL);
+        if (st < 0) {
+            fprintf(stderr, "good-kitti: frame %d: %s\n", frame, good_status_str(st));
+            return 1;
         }
-        for (k = 1; k < d2.n; k++) {
-            int x = order2[k];
-            size_t j = k;
-            while (j > 0 && d2.d[order2[j - 1]].frame > d2.d[x].frame) { order2[j] = order2[j - 1]; j--; }
-            order2[j] = x;
+        us_total += (double)(t1 - t0);
+        if ((double)(t1 - t0) > us_max) us_max = (double)(t1 - t0);
+        add_stats(&tot, &s);
+        for (k = 0; k < no; k++) {
+            const good_object_t *o = &objs[k];
+            kitti_cam_box_t cb;
+            good_box2d_t r;
+            uint32_t fl = 0;
+            double alpha;
+            kitti_lidar_to_cam(&kc, &o->box, &cb);
+            if (good_project_box3d(fuser.M[0], 0.1f, &o->box, (float)img_w, (float)img_h, &r, &fl) < 0 ||
+                !(fl & GOOD_PROJ_IN_IMAGE)) {
+                r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
+            }
+            alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
+            fprintf(out, "%d -1 %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", frame,
+                    kitti_class_name(o->box.class_id), alpha, (double)r.u_min, (double)r.v_min, (double)r.u_max,
+                    (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry, (double)o->box.score);
         }
-        for (frame = 0; frame < n_frames; frame++) {
-            good_frame_t fr;
-            good_fuse_stats_t s;
-            size_t n3 = 0, n2 = 0, no = 0;
-            int64_t t0, t1;
-            memset(&fr, 0, sizeof fr);
-            while (i3 < d3.n && d3.d[order3[i3]].frame < frame) i3++;
-            while (i3 < d3.n && d3.d[order3[i3]].frame == frame) {
-                const kitti_det_t *d = &d3.d[order3[i3++]];
-                if (n3 < 4096) {
-                    kitti_cam_to_lidar(&kc, &d->cam, &b3[n3]);
-                    b3[n3].score = d->score;
-                    b3[n3].class_id = d->class_id;
-                    b3_src[n3] = (int)n3;
-                    n3++;
-                }
-            }
-            while (i2 < d2.n && d2.d[order2[i2]].frame < frame) i2++;
-            while (i2 < d2.n && d2.d[order2[i2]].frame == frame) {
-                const kitti_det_t *d = &d2.d[order2[i2++]];
-                if (n2 < 4096) {
-                    b2[n2].u_min = d->box2d[0];
-                    b2[n2].v_min = d->box2d[1];
-                    b2[n2].u_max = d->box2d[2];
-                    b2[n2].v_max = d->box2d[3];
-                    b2[n2].score = d->score;
-                    b2[n2].class_id = d->class_id;
-                    n2++;
-                }
-            }
-            fr.t_us = (int64_t)frame * 100000; /* 10 Hz */
-            fr.boxes3d = b3;
-            fr.n_boxes3d = n3;
-            fr.cam[0].boxes = b2;
-            fr.cam[0].n_boxes = n2;
-            fr.cam[0].present = true;
-            t0 = clock_us(NULL);
-            st = good_fuser_step(&fuser, &fr, objs, GOOD_MAX_OBJECTS, &no, &s);
-            t1 = clock_us(NULL);
-            if (st < 0) {
-                fprintf(stderr, "good-kitti: frame %d: %s\n", frame, good_status_str(st));
-                return 1;
-            }
-            us_total += (double)(t1 - t0);
-            if ((double)(t1 - t0) > us_max) us_max = (double)(t1 - t0);
-            add_stats(&tot, &s);
-            for (k = 0; k < no; k++) {
-                const good_object_t *o = &objs[k];
-                kitti_cam_box_t cb;
-                good_box2d_t r;
-                uint32_t fl = 0;
-                double alpha;
-                kitti_lidar_to_cam(&kc, &o->box, &cb);
-                if (good_project_box3d(fuser.M[0], 0.1f, &o->box, (float)img_w, (float)img_h, &r, &fl) < 0 ||
-                    !(fl & GOOD_PROJ_IN_IMAGE)) {
-                    r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
-                }
-                alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
-                fprintf(out, "%d -1 %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n",
-                        frame, kitti_class_name(o->box.class_id), alpha, (double)r.u_min, (double)r.v_min,
-                        (double)r.u_max, (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry,
-                        (double)o->box.score);
-            }
-        }
-        free(order3);
-        free(order2);
-        (void)b3_src;
     }
     fclose(out);
     {
@@ -310,13 +235,12 @@ int main(int argc, char **argv)
             return 1;
         }
         if (!quiet || stats_path) {
-            fprintf(sf, "seq %s det3d %s det2d %s malformed_lines %zu\n", seq, det3d, det2d, n_bad);
+            fprintf(sf, "seq %s det3d %s det2d %s malformed_lines %zu\n", seq, det3d, det2d, ks.n_bad_lines);
             print_stats(sf, &tot, n_frames, us_total, us_max);
         }
         if (stats_path) fclose(sf);
     }
     good_fuser_deinit(&fuser);
-    kitti_det_list_free(&d3);
-    kitti_det_list_free(&d2);
+    kitti_seq_free(&ks);
     return 0;
 }

@@ -303,3 +303,117 @@ int kitti_seq_frames(const char *root, const char *seq)
     fclose(f);
     return -1;
 }
+
+static int by_frame(const void *a, const void *b)
+{
+    const kitti_det_t *x = a, *y = b;
+    return (x->frame > y->frame) - (x->frame < y->frame);
+}
+
+/* stable enough: qsort is not stable, so sort by (frame, original index) */
+typedef struct { kitti_det_t d; size_t i; } keyed_t;
+static int by_frame_index(const void *a, const void *b)
+{
+    const keyed_t *x = a, *y = b;
+    const int c = by_frame(&x->d, &y->d);
+    return c != 0 ? c : (x->i > y->i) - (x->i < y->i);
+}
+
+static int group(kitti_det_list_t *l, int n_frames, size_t **off)
+{
+    keyed_t *k = malloc((l->n + 1) * sizeof *k);
+    size_t i, f;
+    *off = calloc((size_t)n_frames + 1, sizeof **off);
+    if (k == NULL || *off == NULL) {
+        free(k);
+        return -1;
+    }
+    for (i = 0; i < l->n; i++) {
+        k[i].d = l->d[i];
+        k[i].i = i;
+    }
+    qsort(k, l->n, sizeof *k, by_frame_index);
+    for (i = 0; i < l->n; i++) {
+        l->d[i] = k[i].d;
+    }
+    free(k);
+    for (f = 0, i = 0; f <= (size_t)n_frames; f++) {
+        while (i < l->n && l->d[i].frame < (int)f) {
+            i++;
+        }
+        (*off)[f] = i;
+    }
+    return 0;
+}
+
+int kitti_seq_load(const char *root, const char *seq, const char *det3d, const char *det2d, kitti_seq_t *out)
+{
+    static const char *const cls[3] = {"Car", "Pedestrian", "Cyclist"};
+    kitti_det_list_t d3 = {0}, d2 = {0};
+    char path[4096];
+    size_t i;
+    int c, n3cls = strcmp(det3d, "pointgnn") == 0 ? 1 : 3;
+    memset(out, 0, sizeof *out);
+    out->img_w = 1242; /* KITTI's usual size where no image is at hand */
+    out->img_h = 375;
+    snprintf(path, sizeof path, "%s/training/calib/%s.txt", root, seq);
+    if (kitti_read_calib(path, &out->calib) != 0) {
+        return -1;
+    }
+    snprintf(path, sizeof path, "%s/training/image_02/%s/000000.png", root, seq);
+    (void)kitti_png_size(path, &out->img_w, &out->img_h);
+    out->good_calib.n_cameras = 1;
+    kitti_camera(&out->calib, (float)out->img_w, (float)out->img_h,
+                 (1u << GOOD_CLASS_CAR) | (1u << GOOD_CLASS_PEDESTRIAN), &out->good_calib.cam[0]);
+    out->n_frames = kitti_seq_frames(root, seq);
+    if (out->n_frames < 0) {
+        fprintf(stderr, "sequence %s not in %s/seqmaps/dev.seqmap\n", seq, root);
+        return -1;
+    }
+    for (c = 0; c < n3cls; c++) {
+        snprintf(path, sizeof path, "%s/detections/%s/%s/%s.txt", root, det3d, cls[c], seq);
+        if (kitti_read_dets(path, det3d, (int16_t)c, &d3, &out->n_bad_lines) < 0) {
+            return -1;
+        }
+    }
+    for (c = 0; c < 2; c++) {
+        snprintf(path, sizeof path, "%s/detections/%s/%s/%s.txt", root, det2d, cls[c], seq);
+        if (kitti_read_dets(path, "rrc", (int16_t)c, &d2, &out->n_bad_lines) < 0) {
+            return -1;
+        }
+    }
+    if (group(&d3, out->n_frames, &out->off3) != 0 || group(&d2, out->n_frames, &out->off2) != 0) {
+        return -1;
+    }
+    out->b3 = calloc(d3.n + 1, sizeof *out->b3);
+    out->b2 = calloc(d2.n + 1, sizeof *out->b2);
+    if (out->b3 == NULL || out->b2 == NULL) {
+        return -1;
+    }
+    for (i = 0; i < d3.n; i++) {
+        kitti_cam_to_lidar(&out->calib, &d3.d[i].cam, &out->b3[i]);
+        out->b3[i].score = d3.d[i].score;
+        out->b3[i].class_id = d3.d[i].class_id;
+    }
+    for (i = 0; i < d2.n; i++) {
+        good_box2d_t *b = &out->b2[i];
+        b->u_min = d2.d[i].box2d[0];
+        b->v_min = d2.d[i].box2d[1];
+        b->u_max = d2.d[i].box2d[2];
+        b->v_max = d2.d[i].box2d[3];
+        b->score = d2.d[i].score;
+        b->class_id = d2.d[i].class_id;
+    }
+    kitti_det_list_free(&d3);
+    kitti_det_list_free(&d2);
+    return 0;
+}
+
+void kitti_seq_free(kitti_seq_t *s)
+{
+    free(s->b3);
+    free(s->b2);
+    free(s->off3);
+    free(s->off2);
+    memset(s, 0, sizeof *s);
+}

@@ -67,4 +67,21 @@ int kitti_png_size(const char *path, int *w, int *h);
 /* Frames of a sequence from seqmaps/dev.seqmap (last_exclusive), or -1. */
 int kitti_seq_frames(const char *root, const char *seq);
 
+/* A whole sequence as the fusion sees it: per frame, the 3D boxes in the
+ * LiDAR frame (raw scores) and the 2D boxes of camera 2. */
+typedef struct kitti_seq {
+    kitti_calib_t calib;
+    good_calib_t good_calib; /* one camera: P2, T_cam_lidar, image size, Car + Pedestrian 2D classes */
+    int n_frames, img_w, img_h;
+    good_box3d_t *b3; /* all frames, frame f at b3[off3[f] .. off3[f + 1]) */
+    good_box2d_t *b2;
+    size_t *off3, *off2;
+    size_t n_bad_lines;
+} kitti_seq_t;
+
+/* Loads root/{training/calib,detections/DET3D,detections/DET2D} for seq.
+ * det3d: pointrcnn (Car, Pedestrian, Cyclist) or pointgnn (Car). Returns 0 or -1. */
+int kitti_seq_load(const char *root, const char *seq, const char *det3d, const char *det2d, kitti_seq_t *out);
+void kitti_seq_free(kitti_seq_t *s);
+
 #endif /* GOOD_KITTI_IO_H */

@@ -14,8 +14,9 @@
  * or over every box of the other side (the literal reading; with several
  * classes in a frame the other classes then inflate conf(i) and conf(j) and
  * suppress true matches, see docs/stages/match.md).
- *   conf(i,j) = sqrt(P_i(j) P_j(i)) if the classes agree (and the optional
- *               physical gate passes), else 0
+ *   conf(i,j) = sqrt(P_i(j) P_j(i)) if the classes agree, else 0
+ * A pair that fails the optional physical gate is removed before the
+ * normalisation (it takes no probability mass).
  *   conf(i) = 1 - sum_k conf(i,k),  conf(j) = 1 - sum_k conf(k,j)
  * In the (m+1) x (n+1) matrix of these, i and j match when conf(i,j) is the
  * maximum of its row and of its column. The one-sided variant matches each
@@ -55,7 +56,7 @@ typedef struct good_match_config {
     float alpha;            /**< distance exponent a, > 0; default 0.5 (the paper) */
     float min_dist_px;      /**< distances below this count as this (coincident centres), > 0; default 0.01 */
     float gate_rel;         /**< physical gate: d_ij <= gate_rel * diagonal of the 2D box; <= 0 off */
-    float gate_iou;         /**< physical gate: IoU(projected rect, 2D box) >= gate_iou; <= 0 off */
+    float gate_iou;         /**< physical gate: IoU(projected rect, 2D box) >= gate_iou; <= 0 off; default 0.1 */
     bool norm_per_class;    /**< normalise the probabilities within each class; default true */
 } good_match_config_t;
 

@@ -10,7 +10,8 @@
  * no heap call. Every input box ends in an output object or in a counter
  * of good_fuse_stats_t that says why it was dropped:
  *   n_in_3d = drop_3d_invalid + drop_3d_class + drop_3d_capacity
- *             + n_refined + n_matched_unrefined + n_kept + n_deleted + drop_3d_output
+ *             + n_refined + n_matched_unrefined + n_refine_skipped + n_kept + n_deleted
+ *             + drop_3d_output
  *   n_in_2d = drop_2d_invalid + drop_2d_class + drop_2d_capacity + drop_2d_camera
  *             + drop_2d_outside + n_matched_2d + n_unmatched_2d
  */
@@ -58,6 +59,8 @@ typedef struct good_fuser_config {
     float image_margin_px;       /**< a 3D box is a candidate in a camera when its centre projects within the image grown by this (px) */
     uint16_t max_boxes_3d;       /**< run-time limit <= GOOD_MAX_BOXES_3D */
     uint16_t max_boxes_2d;       /**< per camera, <= GOOD_MAX_BOXES_2D */
+    uint16_t max_refine;         /**< refined boxes per frame (the highest 3D scores first; the rest pass
+                                      unrefined and are counted), <= GOOD_MAX_BOXES_3D: bounds the frame time */
     int64_t (*clock_us)(void *ctx); /**< optional monotonic clock for the stage timings (NULL: none) */
     void *clock_ctx;             /**< passed to clock_us */
 } good_fuser_config_t;
@@ -94,6 +97,7 @@ typedef struct good_fuse_stats {
     uint32_t n_unmatched_2d;   /**< valid 2D boxes with no pair (input for the add stage) */
     uint32_t n_refined;        /**< matched and refined (or passed through with refine off) */
     uint32_t n_matched_unrefined; /**< matched, refine failed: the detection is output */
+    uint32_t n_refine_skipped; /**< matched, over max_refine: the detection is output */
     uint32_t n_kept, n_deleted;
     uint32_t n_cameras_missing;
     uint32_t n_out;

@@ -15,7 +15,7 @@ void good_match_config_default(good_match_config_t *cfg)
     cfg->alpha = 0.5f;
     cfg->min_dist_px = 0.01f;
     cfg->gate_rel = 0.0f;
-    cfg->gate_iou = 0.0f;
+    cfg->gate_iou = 0.1f; /* measured: docs/stages/match.md */
     cfg->norm_per_class = true;
 }
 
@@ -70,10 +70,11 @@ static size_t match_one_sided(good_match_state_t *st, const good_match_cand_t *c
         size_t best = n;
         for (j = 0; j < n; j++) {
             const float d = centre_dist(&cands[i], &boxes[j], cfg->min_dist_px);
-            if (!cfg->norm_per_class || boxes[j].class_id == cands[i].class_id) {
+            const bool gate = gate_ok(cfg, &cands[i], &boxes[j], d);
+            if ((!cfg->norm_per_class || boxes[j].class_id == cands[i].class_id) && gate) {
                 sum += powf(d, -cfg->alpha);
             }
-            if (boxes[j].class_id == cands[i].class_id && d < best_d && gate_ok(cfg, &cands[i], &boxes[j], d)) {
+            if (boxes[j].class_id == cands[i].class_id && d < best_d && gate) {
                 best_d = d;
                 best = j;
             }
@@ -103,8 +104,13 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
         float rs = 0.0f;
         for (j = 0; j < n; j++) {
             float v = 0.0f;
+            /* gated pairs (other class with norm_per_class, or failing the
+             * physical gate) take no probability mass */
             if (!cfg->norm_per_class || cands[i].class_id == boxes[j].class_id) {
-                v = powf(centre_dist(&cands[i], &boxes[j], cfg->min_dist_px), -cfg->alpha);
+                const float d = centre_dist(&cands[i], &boxes[j], cfg->min_dist_px);
+                if (gate_ok(cfg, &cands[i], &boxes[j], d)) {
+                    v = powf(d, -cfg->alpha);
+                }
             }
             w[i * n + j] = v;
             rs += v;
@@ -116,11 +122,8 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
     for (i = 0; i < m; i++) {
         for (j = 0; j < n; j++) {
             float c = 0.0f;
-            if (cands[i].class_id == boxes[j].class_id) {
-                const float d = centre_dist(&cands[i], &boxes[j], cfg->min_dist_px);
-                if (gate_ok(cfg, &cands[i], &boxes[j], d)) {
-                    c = w[i * n + j] / sqrtf(st->row[i] * st->col[j]);
-                }
+            if (cands[i].class_id == boxes[j].class_id && w[i * n + j] > 0.0f) {
+                c = w[i * n + j] / sqrtf(st->row[i] * st->col[j]);
             }
             w[i * n + j] = c;
         }

@@ -43,6 +43,7 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     cfg->image_margin_px = 0.0f;
     cfg->max_boxes_3d = GOOD_MAX_BOXES_3D;
     cfg->max_boxes_2d = GOOD_MAX_BOXES_2D;
+    cfg->max_refine = 12; /* bounds the worst frame; no AP change on the dev sequences (docs/EVALUATION.md) */
 }
 
 void good_camera_matrix(const good_camera_t *cam, float M[12])
@@ -112,7 +113,8 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
     GOOD_ASSERT_OR_RETURN(f != NULL && cfg != NULL && calib != NULL, GOOD_ERR_INVAL);
     memset(f, 0, sizeof *f);
     if (calib->n_cameras > GOOD_MAX_CAMERAS || cfg->max_boxes_3d > GOOD_MAX_BOXES_3D ||
-        cfg->max_boxes_2d > GOOD_MAX_BOXES_2D || cfg->max_boxes_3d == 0u || cfg->max_boxes_2d == 0u) {
+        cfg->max_boxes_2d > GOOD_MAX_BOXES_2D || cfg->max_boxes_3d == 0u || cfg->max_boxes_2d == 0u ||
+        cfg->max_refine > GOOD_MAX_BOXES_3D) {
         return GOOD_ERR_CAPACITY;
     }
     if (!score_map_ok(&cfg->score3d) || !score_map_ok(&cfg->score2d) || cfg->score_fuse > GOOD_FUSE_BOOST ||
@@ -389,7 +391,9 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         o->idx_3d = f->b3_idx[i];
         o->idx_2d = f->best_idx2d[i];
         o->box.score = fuse_score(cfg, o->score_3d, o->score_2d);
-        if (cfg->enable_refine) {
+        if (cfg->enable_refine && s.n_refined + s.n_matched_unrefined >= cfg->max_refine) {
+            s.n_refine_skipped++; /* over the per-frame budget: the detection passes */
+        } else if (cfg->enable_refine) {
             const good_camera_t *cam = &f->calib.cam[o->camera];
             good_refine_problem_t pr;
             good_refine_result_t rr;
