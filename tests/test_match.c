@@ -33,6 +33,7 @@ static int setup(void **state)
 {
     (void)state;
     good_match_config_default(&g_cfg);
+    g_cfg.gate_iou = 0.0f; /* the paper's model; the gate tests turn it on */
     return good_match_init(&g_st, &g_cfg) == GOOD_OK ? 0 : -1;
 }
 
@@ -55,6 +56,7 @@ static void test_match_lone_pair_matches_at_any_distance(void **state)
     g_cfg.gate_iou = 0.1f;
     assert_int_equal(good_match_step(&g_st, &c, 1, &b, 1, out, 4, &n), GOOD_OK);
     assert_int_equal(n, 0);
+    g_cfg.gate_iou = 0.0f;
 }
 
 /* Two 3D and two 2D boxes, each 2D box near one 3D box: the mutual model
@@ -91,7 +93,9 @@ static void test_match_gate_removes_mass_before_normalising(void **state)
     good_match_pair_t out[4];
     size_t n;
     (void)state;
+    g_cfg.gate_iou = 0.1f;
     assert_int_equal(good_match_step(&g_st, &c, 1, b, 3, out, 4, &n), GOOD_OK);
+    g_cfg.gate_iou = 0.0f;
     assert_int_equal(n, 1);
     assert_int_equal(out[0].box2d, 0);
     good_assert_near_d(out[0].conf, 1.0, 1e-6); /* the only candidate left */
