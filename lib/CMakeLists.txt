@@ -12,8 +12,9 @@ function(good_stage name)
   target_compile_options(good_${name} PRIVATE -fno-math-errno)
 endfunction()
 
+# match is plain C99 with no external library: part of the bare-metal build too
+good_stage(match SOURCES match/match.c)
 if(NOT GOOD_MINIMAL)
-  good_stage(match SOURCES match/match.c)
   good_stage(refine SOURCES refine/refine.c refine/nlopt_arena.c DEPS good::nlopt_arena_lib)
   target_include_directories(good_refine PRIVATE ${PROJECT_SOURCE_DIR}/lib/refine)
   good_stage(pipeline SOURCES pipeline/pipeline.c DEPS good_match good_refine)

@@ -34,6 +34,14 @@ good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
 good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
 good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
 
+# real data (../shared/data): skipped with a message where it is absent, failing in CI (CI=true)
+set(GOOD_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared real data")
+add_executable(test_kitti_nomalloc test_kitti_nomalloc.c)
+target_link_libraries(test_kitti_nomalloc PRIVATE good::pipeline good_kitti_io good_test_support good::cmocka m)
+good_target_warnings(test_kitti_nomalloc)
+add_test(NAME test_kitti_nomalloc COMMAND test_kitti_nomalloc ${GOOD_SHARED_DATA})
+set_tests_properties(test_kitti_nomalloc PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc")
+
 # the quick start runs (under qemu too when cross-compiling)
 add_test(NAME example_quickstart COMMAND good-quickstart)
 set_tests_properties(example_quickstart PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BEV IoU 0\\.[0-9]+")
@@ -56,6 +64,18 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.py
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/examples/quickstart.c)
   set_tests_properties(readme_quickstart PROPERTIES LABELS unit)
+  add_test(NAME kitti_eval_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tools/test_kitti_eval.py)
+  set_tests_properties(kitti_eval_pytest PROPERTIES LABELS integration)
+  if(NOT GOOD_SANITIZE)
+    add_test(NAME kitti_fusion_vs_baseline
+             COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_kitti_fusion.py $<TARGET_FILE:good-kitti>
+                     ${GOOD_SHARED_DATA})
+    set_tests_properties(kitti_fusion_vs_baseline PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 600)
+  endif()
+  add_test(NAME multicam_nuscenes
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_multicam.py $<TARGET_FILE:good-multicam>
+                   ${GOOD_SHARED_DATA})
+  set_tests_properties(multicam_nuscenes PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
   add_test(NAME memory_doc
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
                    $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)

@@ -16,7 +16,7 @@ target_compile_options(good-bench-iou PRIVATE -O2 -Wno-psabi -DBOOST_ALLOW_DEPRE
 
 # Memory report: capacities and the bytes of every public state struct.
 add_executable(good-memreport memreport.c)
-target_link_libraries(good-memreport PRIVATE good::core)
+target_link_libraries(good-memreport PRIVATE good::good)
 good_target_warnings(good-memreport)
 
 # KITTI adapters and the fusion harness

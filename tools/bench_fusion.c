@@ -139,6 +139,20 @@ int main(int argc, char **argv)
            det3d, n_seq, total_frames, passes, cfg.refine.maxeval, cfg.max_refine,
            cfg.enable_refine ? "" : ", refine off");
     printf("| per frame (us) | mean | median | p99 | max |\n|---|---:|---:|---:|---:|\n");
+    {
+        /* the worst frame by its best pass: robust to a scheduler hiccup in one pass */
+        double worst = 0.0;
+        size_t fi, q;
+        for (fi = 0; fi < total_frames; fi++) {
+            double best = 1e300;
+            for (q = 0; q < (size_t)passes; q++) {
+                const double v = t_step[q * total_frames + fi];
+                best = v < best ? v : best;
+            }
+            worst = best > worst ? best : worst;
+        }
+        printf("| whole step: worst frame, best of %d passes | | | | %.1f |\n", passes, worst);
+    }
     summary("whole step", t_step, k);
     summary("match (incl. validation)", t_match, k);
     summary("refine", t_ref, k);

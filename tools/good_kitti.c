@@ -30,9 +30,10 @@ static void usage(void)
           "  --matching one-sided|mutual   (default mutual)\n"
           "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
-          "              --kod-thr CLASS=T (normalised score; repeatable)  --w-ground W  --w-ratio W\n"
+          "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
+          "              --w-ground W  --w-ratio W\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL\n"
-          "              --stats FILE  --quiet\n",
+          "              --stats FILE  --objects FILE (provenance per result line)  --quiet\n",
           stderr);
 }
 
@@ -93,6 +94,8 @@ static int parse_class_thr(const char *s, float *thr)
 int main(int argc, char **argv)
 {
     const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path = NULL;
+    const char *objects_path = NULL;
+    FILE *objects = NULL;
     static good_fuser_t fuser; /* the library's state: static storage */
     static good_fuser_config_t cfg;
     good_calib_t calib;
@@ -106,6 +109,18 @@ int main(int argc, char **argv)
 
     good_fuser_config_default(&cfg);
     cfg.clock_us = clock_us;
+    /* per-detector defaults, set before the arguments so that these override them */
+    for (i = 1; i + 1 < argc; i++) {
+        if (strcmp(argv[i], "--det3d") == 0 && strcmp(argv[i + 1], "pointgnn") == 0) {
+            /* Point-GNN's raw scores are about 0..160; on the dev sequences noisy-OR
+             * ranked best, and keep-or-delete above 0.3 cost BEV hard AP (docs/EVALUATION.md) */
+            cfg.score3d.kind = GOOD_SCORE_LOGISTIC;
+            cfg.score3d.offset = 25.0f; /* about the median raw score: 0.5 */
+            cfg.score3d.scale = 20.0f;  /* the 90th percentile (95) maps to 0.97, not to 1 - 1e-7 */
+            cfg.score_fuse = GOOD_FUSE_NOISY_OR;
+            cfg.kod_threshold[GOOD_CLASS_CAR] = 0.3f;
+        }
+    }
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -116,6 +131,7 @@ int main(int argc, char **argv)
         else if (ARG("--det2d")) det2d = v;
         else if (ARG("--out")) out_path = v;
         else if (ARG("--stats")) stats_path = v;
+        else if (ARG("--objects")) objects_path = v;
         else if (strcmp(a, "--no-kod") == 0) cfg.enable_kod = false;
         else if (strcmp(a, "--no-refine") == 0) cfg.enable_refine = false;
         else if (strcmp(a, "--no-add") == 0 || strcmp(a, "--no-track") == 0) { /* stages not built yet: off */ }
@@ -131,6 +147,7 @@ int main(int argc, char **argv)
         else if (ARG("--gate-iou")) cfg.match.gate_iou = strtof(v, NULL);
         else if (ARG("--maxeval")) cfg.refine.maxeval = (uint16_t)atoi(v);
         else if (ARG("--max-refine")) cfg.max_refine = (uint16_t)atoi(v);
+        else if (ARG("--kod-min-height")) cfg.kod_min_height_px = strtof(v, NULL);
         else if (ARG("--vars")) cfg.refine.var_mask = (uint8_t)strtol(v, NULL, 0);
         else if (ARG("--w-ground")) cfg.refine.w_ground = strtof(v, NULL);
         else if (ARG("--w-ratio")) cfg.refine.w_ratio = strtof(v, NULL);
@@ -163,12 +180,6 @@ int main(int argc, char **argv)
         fprintf(stderr, "good-kitti: --det2d must be rrc\n");
         return 2;
     }
-    if (strcmp(det3d, "pointgnn") == 0) {
-        /* Point-GNN's raw scores are about 0..160 */
-        cfg.score3d.kind = GOOD_SCORE_LOGISTIC;
-        cfg.score3d.offset = 10.0f;
-        cfg.score3d.scale = 10.0f;
-    }
     if (kitti_seq_load(root, seq, det3d, det2d, &ks) != 0) {
         return 1;
     }
@@ -185,6 +196,15 @@ int main(int argc, char **argv)
     if (out == NULL) {
         perror(out_path);
         return 1;
+    }
+    if (objects_path != NULL) {
+        objects = fopen(objects_path, "w");
+        if (objects == NULL) {
+            perror(objects_path);
+            return 1;
+        }
+        fputs("# frame provenance camera idx_3d idx_2d score_3d score_2d match_conf refine_status "
+              "(one line per result line, same order)\n", objects);
     }
     memset(&tot, 0, sizeof tot);
     for (frame = 0; frame < n_frames; frame++) {
@@ -222,12 +242,21 @@ int main(int argc, char **argv)
                 r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
             }
             alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
-            fprintf(out, "%d -1 %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", frame,
+            fprintf(out, "%d -1 %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n", frame,
                     kitti_class_name(o->box.class_id), alpha, (double)r.u_min, (double)r.v_min, (double)r.u_max,
                     (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry, (double)o->box.score);
+            if (objects != NULL) {
+                static const char *const prov[4] = {"refined", "kept", "added", "tracked"};
+                fprintf(objects, "%d %s %d %d %d %.6f %.6f %.6f %u\n", frame, prov[o->provenance & 3u], o->camera,
+                        o->idx_3d, o->idx_2d, (double)o->score_3d, (double)o->score_2d, (double)o->match_conf,
+                        o->refine_status);
+            }
         }
     }
     fclose(out);
+    if (objects != NULL) {
+        fclose(objects);
+    }
     {
         FILE *sf = stats_path ? fopen(stats_path, "w") : stderr;
         if (sf == NULL) {

@@ -22,13 +22,19 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # name -> (description, good-kitti arguments)
 RUNGS = {
     "baseline": ("3D detections passed through (every stage off)", ["--baseline"]),
-    "kod": ("+ keep-or-delete (mutual matching, refine off)", ["--no-refine", "--score-fuse", "lidar"]),
-    "refine-paper": ("+ refine with the paper's weights, flat ground plane (w_ground 2)",
-                     ["--w-ground", "2", "--score-fuse", "lidar"]),
-    "refine": ("+ refine (w_ground 0: no ground stage yet), LiDAR score", ["--score-fuse", "lidar"]),
-    "one-sided": ("as refine, one-sided matching", ["--matching", "one-sided", "--score-fuse", "lidar"]),
-    "default": ("the defaults: + score boost 0.75 (s3 + 0.75 (1 - s3) s2)", []),
-    "noisy-or": ("as default, noisy-OR score", ["--score-fuse", "noisy-or"]),
+    "kod": ("+ keep-or-delete after the paper's mutual matching (no gate), refine off",
+            ["--no-refine", "--score-fuse", "lidar", "--gate-iou", "0", "--kod-thr", "Car=0.99"]),
+    "refine-paper": ("+ refine with the paper's weights against the flat ground plane (w_ground 2)",
+                     ["--w-ground", "2", "--score-fuse", "lidar", "--gate-iou", "0"]),
+    "refine": ("+ refine without the ground term (no ground stage yet)", ["--score-fuse", "lidar", "--gate-iou", "0"]),
+    "one-sided": ("as refine, one-sided matching",
+                  ["--matching", "one-sided", "--score-fuse", "lidar", "--gate-iou", "0"]),
+    "gate": ("+ physical gate: 2D IoU of the projected box >= 0.1 (before the normalisation)",
+             ["--score-fuse", "lidar"]),
+    "default": ("the defaults of good-kitti: PointRCNN: + score s3 + 0.75 (1 - s3) s2; Point-GNN: noisy-OR, "
+                "delete below 0.3", []),
+    "boost": ("score s3 + 0.75 (1 - s3) s2 (PointRCNN's default)", ["--score-fuse", "boost"]),
+    "noisy-or": ("as default, noisy-OR score 1 - (1 - s3)(1 - s2)", ["--score-fuse", "noisy-or"]),
 }
 CLASSES = ["Car", "Pedestrian", "Cyclist"]
 DIFFS = ["easy", "moderate", "hard"]

@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "good/good.h"
+#include "good/good_pipeline.h"
 
 #define ROW_CAP(name) printf("| `%s` | %ld |\n", #name, (long)(name))
 #define ROW_TYPE(t) printf("| `%s` | %lu |\n", #t, (unsigned long)sizeof(t))
@@ -28,5 +29,14 @@ int main(void)
     ROW_TYPE(good_pose3_t);
     ROW_TYPE(good_box3d_d_t);
     ROW_TYPE(good_vec2_t);
+    ROW_TYPE(good_camera_t);
+    ROW_TYPE(good_calib_t);
+    ROW_TYPE(good_object_t);
+    ROW_TYPE(good_fuse_stats_t);
+    printf("\n| state | bytes |\n|---|---|\n");
+    ROW_TYPE(good_match_state_t);
+    ROW_TYPE(good_refine_state_t);
+    ROW_TYPE(good_fuser_config_t);
+    ROW_TYPE(good_fuser_t);
     return 0;
 }

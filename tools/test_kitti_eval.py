@@ -20,11 +20,10 @@ from shapely.geometry import Polygon
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import kitti_eval as ke  # noqa: E402
 
-ROOT = os.environ.get("KITTI_TRACKING_ROOT",
-                      os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data",
-                                   "kitti_tracking"))
-if not os.path.isdir(ROOT):
-    ROOT = "/work/shared/data/kitti_tracking"
+ROOT = os.environ.get("KITTI_TRACKING_ROOT")          # default: ../shared/data beside the repository
+if ROOT is None:
+    ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data",
+                                         "kitti_tracking"))
 HAVE_DATA = os.path.isfile(os.path.join(ROOT, "seqmaps", "dev.seqmap"))
 needs_data = pytest.mark.skipif(not HAVE_DATA, reason=f"KITTI tracking data not found at {ROOT} "
                                 "(set KITTI_TRACKING_ROOT); real-data tests skipped")
@@ -722,9 +721,9 @@ def _annos(rows_by_frame, with_score):
 def test_agrees_with_mmdet3d_kitti_eval(tmp_path):
     ev = _load_mmdet3d_kitti_eval()
     if ev is None:
-        pytest.skip("mmdet3d's KITTI eval not importable (pip install numba 'mmdet3d' --no-deps to run this)")
+        pytest.skip("mmdet3d's KITTI eval not importable (to run this: pip install numba; pip install --no-deps mmdet3d)")
     if HAVE_DATA:
-        seq, n = "0017", 40           # kept short: the CUDA simulator is slow (a full run: docs/evaluator.md)
+        seq, n = "0017", 12           # kept short: the CUDA simulator is slow (a full run: docs/evaluator.md)
         gts = [g for g in _read_rows(os.path.join(ROOT, "training", "label_02", f"{seq}.txt"), False)
                if g["frame"] < n]
         dets = []
@@ -756,7 +755,8 @@ def test_agrees_with_mmdet3d_kitti_eval(tmp_path):
             for d in ke.DIFFICULTIES:
                 key = f"KITTI/{cls}_{tag}_AP40_{d}_strict"
                 assert key in theirs, sorted(theirs)[:10]
-                assert ours["pooled"][cls][m][d]["ap"] == pytest.approx(theirs[key], abs=1e-6), key
+                mine = ours["pooled"][cls][m][d]["ap"]
+                assert (0.0 if mine is None else mine) == pytest.approx(theirs[key], abs=1e-6), key
 
 
 def _load_nuscenes_algo():
@@ -785,7 +785,7 @@ def _load_nuscenes_algo():
 def test_center_distance_agrees_with_nuscenes_devkit(tmp_path):
     nu = _load_nuscenes_algo()
     if nu is None:
-        pytest.skip("nuscenes-devkit not importable (pip install nuscenes-devkit pyquaternion --no-deps to run this)")
+        pytest.skip("nuscenes-devkit not importable (to run this: pip install pyquaternion; pip install --no-deps nuscenes-devkit)")
     EvalBoxes, DetectionBox, center_distance, accumulate, calc_ap = nu
     names = {"Car": "car", "Pedestrian": "pedestrian", "Cyclist": "bicycle"}
     cases = []

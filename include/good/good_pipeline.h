@@ -50,6 +50,8 @@ typedef struct good_fuser_config {
     bool enable_refine;          /**< refine matched boxes; default true */
     bool enable_kod;             /**< delete weak unmatched 3D boxes; default true */
     float kod_threshold[GOOD_MAX_CLASSES]; /**< delete an unmatched box below this normalised score */
+    float kod_min_height_px;     /**< ... only where its projected height is at least this (px): smaller
+                                      boxes are ones the 2D detector could miss; >= 0 */
     good_score_map_t score3d;    /**< raw 3D score -> [0, 1] */
     good_score_map_t score2d;    /**< raw 2D score -> [0, 1] */
     uint8_t score_fuse;          /**< good_score_fuse_t for refined objects */

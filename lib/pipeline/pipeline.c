@@ -29,6 +29,7 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     /* chosen on the KITTI dev sequences with PointRCNN + RRC (docs/EVALUATION.md) */
     cfg->kod_threshold[GOOD_CLASS_CAR] = 0.99f;
     cfg->kod_threshold[GOOD_CLASS_PEDESTRIAN] = 0.95f;
+    cfg->kod_min_height_px = 25.0f; /* KITTI moderate: the 2D detector may miss what is smaller */
     /* PointRCNN-like raw scores (about -1..16): logistic around 0 */
     cfg->score3d.kind = GOOD_SCORE_LOGISTIC;
     cfg->score3d.offset = 0.0f;
@@ -120,7 +121,8 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
     if (!score_map_ok(&cfg->score3d) || !score_map_ok(&cfg->score2d) || cfg->score_fuse > GOOD_FUSE_BOOST ||
         !(cfg->score_boost >= 0.0f && cfg->score_boost <= 1.0f) || !(cfg->w_near_m > 0.0f) ||
         !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
-        !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2])) {
+        !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2]) || !(cfg->kod_min_height_px >= 0.0f) ||
+        !isfinite(cfg->kod_min_height_px)) {
         return GOOD_ERR_INVAL;
     }
     for (k = 0; k < GOOD_MAX_CLASSES; k++) {
@@ -295,7 +297,16 @@ static bool confirmable(const good_fuser_t *f, const good_frame_t *in, const goo
         }
         if (good_project_point(f->M[c], f->cfg->w_near_m, b->center, uv) == GOOD_OK && uv[0] >= 0.0f &&
             uv[1] >= 0.0f && uv[0] <= cam->width_px && uv[1] <= cam->height_px) {
-            return true;
+            good_box2d_t r;
+            uint32_t fl = 0;
+            if (f->cfg->kod_min_height_px <= 0.0f) {
+                return true;
+            }
+            if (good_project_box3d(f->M[c], f->cfg->w_near_m, b, cam->width_px, cam->height_px, &r, &fl) ==
+                    GOOD_OK &&
+                r.v_max - r.v_min >= f->cfg->kod_min_height_px) {
+                return true;
+            }
         }
     }
     return false;

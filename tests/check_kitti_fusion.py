@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Real-data regression check: good-kitti over every development sequence, baseline and
+defaults, evaluated with tools/kitti_eval.py; fails when the fusion falls below the baseline
+(3D and BEV AP R40, every class and difficulty) or misses the PointRCNN targets (Car moderate
+3D AP +1.0, Pedestrian +5.0), or when the per-sequence counters do not account for every input.
+
+    check_kitti_fusion.py GOOD_KITTI DATA_DIR
+Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def main():
+    exe, data = sys.argv[1], sys.argv[2]
+    root = os.path.join(data, "kitti_tracking")
+    if not os.path.isdir(root):
+        if os.environ.get("CI"):
+            print(f"{root} is missing, and CI must have it")
+            return 1
+        print(f"SKIPPED: {root} not found (the real-data tests need ../shared/data beside the clone)")
+        return 77
+    seqs = [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
+    res, bad = {}, 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, extra in (("baseline", ["--baseline"]), ("fused", [])):
+            d = os.path.join(tmp, name)
+            os.makedirs(d)
+            for s in seqs:
+                st = os.path.join(d, s + ".stats")
+                subprocess.run([exe, "--root", root, "--seq", s, "--det3d", "pointrcnn", "--det2d", "rrc",
+                                "--out", os.path.join(d, s + ".txt"), "--stats", st] + extra, check=True)
+                v = {ln.split()[0]: ln.split()[-1] for ln in open(st)}
+                n = {k: int(x) for k, x in v.items() if x.isdigit()}
+                lhs = n["n_in_3d"]
+                rhs = sum(n[k] for k in ("drop_3d_invalid", "drop_3d_class", "drop_3d_capacity", "n_refined",
+                                         "n_matched_unrefined", "n_refine_skipped", "n_kept", "n_deleted",
+                                         "drop_3d_output"))
+                lhs2 = n["n_in_2d"]
+                rhs2 = sum(n[k] for k in ("drop_2d_invalid", "drop_2d_class", "drop_2d_capacity", "drop_2d_camera",
+                                          "drop_2d_outside", "n_matched_2d", "n_unmatched_2d"))
+                if lhs != rhs or lhs2 != rhs2:
+                    print(f"FAIL {name} {s}: 3D {lhs} != {rhs} or 2D {lhs2} != {rhs2}")
+                    bad += 1
+            js = os.path.join(tmp, name + ".json")
+            subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "kitti_eval.py"), "--root", root,
+                            "--results", d, "--json", js], check=True, stdout=subprocess.DEVNULL)
+            res[name] = json.load(open(js))["pooled"]
+    for cls in ("Car", "Pedestrian", "Cyclist"):
+        for kind in ("3d", "bev"):
+            for diff in ("easy", "moderate", "hard"):
+                b = res["baseline"][cls][kind][diff]["ap"]
+                f = res["fused"][cls][kind][diff]["ap"]
+                ok = f >= b - 1e-9
+                bad += 0 if ok else 1
+                print(f"{'ok  ' if ok else 'FAIL'} {cls:10s} {kind} {diff:8s} baseline {b:6.2f} fused {f:6.2f} "
+                      f"({f - b:+.2f})")
+    for cls, need in (("Car", 1.0), ("Pedestrian", 5.0)):
+        gain = res["fused"][cls]["3d"]["moderate"]["ap"] - res["baseline"][cls]["3d"]["moderate"]["ap"]
+        ok = gain >= need
+        bad += 0 if ok else 1
+        print(f"{'ok  ' if ok else 'FAIL'} target {cls} moderate 3D AP gain {gain:+.2f} (>= {need:+.1f})")
+    print(f"{len(seqs)} sequences, {bad} failing checks")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Image and BEV overlays of one KITTI tracking frame, to PNG.
+
+    plot_kitti.py --root ../shared/data/kitti_tracking --seq 0001 --frame 0 \\
+                  --fused FUSED.txt [--objects FUSED.obj] [--baseline BASE.txt] [--out frame.png]
+
+FUSED.txt / BASE.txt are good-kitti result files (KITTI tracking format, camera coordinates);
+FUSED.obj is good-kitti's --objects file (provenance per result line). Draws, on the camera image
+(blank if the sequence has no images here) and in bird's-eye view (LiDAR frame, x forward, y left, with
+the scan where one exists): the ground truth (green), the baseline (grey, dashed), the fused objects
+coloured by provenance (refined: blue, kept: orange), and the RRC 2D boxes (magenta).
+"""
+import argparse
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+PROV_COLOUR = {"refined": "#1f77ff", "kept": "#ff8c00", "added": "#9400d3", "tracked": "#00ced1"}
+
+
+def read_calib(path):
+    vals = {}
+    for line in open(path):
+        if ":" in line:
+            k, v = line.split(":", 1)
+            vals[k.strip()] = np.array([float(x) for x in v.split()])
+    P2 = vals["P2"].reshape(3, 4)
+    R0 = np.eye(4)
+    R0[:3, :3] = vals.get("R0_rect", vals.get("R_rect")).reshape(3, 3)
+    Tr = np.eye(4)
+    Tr[:3, :4] = vals.get("Tr_velo_to_cam", vals.get("Tr_velo_cam")).reshape(3, 4)
+    T_cam_lidar = R0 @ Tr
+    return P2, T_cam_lidar, np.linalg.inv(T_cam_lidar)
+
+
+def read_boxes(path, frame, with_score):
+    out = []
+    if not path or not os.path.exists(path):
+        return out
+    for i, line in enumerate(open(path)):
+        f = line.split()
+        if len(f) < 17 or int(f[0]) != frame or f[2] == "DontCare":
+            continue
+        out.append(dict(line=i, type=f[2], box2d=[float(x) for x in f[6:10]], h=float(f[10]), w=float(f[11]),
+                        l=float(f[12]), xyz=np.array([float(x) for x in f[13:16]]), ry=float(f[16]),
+                        score=float(f[17]) if with_score and len(f) > 17 else 1.0))
+    return out
+
+
+def corners_cam(b):
+    """8 corners in the camera frame: bottom face (y = y0) then top face (y = y0 - h)."""
+    l, w, h = b["l"], b["w"], b["h"]
+    x = np.array([l, -l, -l, l, l, -l, -l, l]) / 2
+    z = np.array([w, w, -w, -w, w, w, -w, -w]) / 2
+    y = np.array([0, 0, 0, 0, -h, -h, -h, -h])
+    c, s = np.cos(b["ry"]), np.sin(b["ry"])
+    R = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    return (R @ np.vstack([x, y, z])).T + b["xyz"]
+
+
+EDGES = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
+
+
+def draw_image(ax, P2, boxes, colour, ls="-", lw=1.2):
+    for b in boxes:
+        c = corners_cam(b)
+        hom = np.hstack([c, np.ones((8, 1))]) @ P2.T
+        for a, k in EDGES:
+            if hom[a, 2] > 0.1 and hom[k, 2] > 0.1:
+                ua, va = hom[a, :2] / hom[a, 2]
+                uk, vk = hom[k, :2] / hom[k, 2]
+                ax.plot([ua, uk], [va, vk], color=colour(b) if callable(colour) else colour, ls=ls, lw=lw)
+
+
+def draw_bev(ax, T_lidar_cam, boxes, colour, ls="-", lw=1.2):
+    for b in boxes:
+        c = corners_cam(b)[:4]
+        p = (np.hstack([c, np.ones((4, 1))]) @ T_lidar_cam.T)[:, :3]
+        ring = np.vstack([p, p[:1]])
+        col = colour(b) if callable(colour) else colour
+        ax.plot(ring[:, 0], ring[:, 1], color=col, ls=ls, lw=lw)
+        front = (p[0] + p[3]) / 2  # corners 0 and 3 are at +l/2: the heading
+        centre = p.mean(axis=0)
+        ax.plot([centre[0], front[0]], [centre[1], front[1]], color=col, ls=ls, lw=lw)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--seq", required=True)
+    ap.add_argument("--frame", type=int, required=True)
+    ap.add_argument("--fused", required=True)
+    ap.add_argument("--objects")
+    ap.add_argument("--baseline")
+    ap.add_argument("--min-score", type=float, default=0.0, help="hide results below this score")
+    ap.add_argument("--out", default="frame.png")
+    a = ap.parse_args()
+    tr = os.path.join(a.root, "training")
+    P2, T_cam_lidar, T_lidar_cam = read_calib(os.path.join(tr, "calib", a.seq + ".txt"))
+    gt = read_boxes(os.path.join(tr, "label_02", a.seq + ".txt"), a.frame, False)
+    gt = [g for g in gt if g["type"] in ("Car", "Van", "Pedestrian", "Cyclist")]
+    fused = [b for b in read_boxes(a.fused, a.frame, True) if b["score"] >= a.min_score]
+    base = [b for b in read_boxes(a.baseline, a.frame, True) if b["score"] >= a.min_score] if a.baseline else []
+    prov = {}
+    if a.objects:
+        lines = [ln.split() for ln in open(a.objects) if not ln.startswith("#")]
+        prov = {i: f[1] for i, f in enumerate(lines)}
+    rrc = []
+    for cls in ("Car", "Pedestrian"):
+        p = os.path.join(a.root, "detections", "rrc", cls, a.seq + ".txt")
+        if os.path.exists(p):
+            for line in open(p):
+                f = [float(x) for x in line.replace(",", " ").split()]
+                if int(f[0]) == a.frame:
+                    rrc.append(f[1:6])
+
+    fig = plt.figure(figsize=(14, 9))
+    ax_img = fig.add_axes([0.02, 0.52, 0.96, 0.45])
+    ax_bev = fig.add_axes([0.06, 0.07, 0.88, 0.41])
+    img_path = os.path.join(tr, "image_02", a.seq, f"{a.frame:06d}.png")
+    if os.path.exists(img_path):
+        img = plt.imread(img_path)
+        ax_img.imshow(img)
+        H, W = img.shape[:2]
+    else:
+        W, H = 1242, 375
+        ax_img.imshow(np.full((H, W, 3), 0.15))
+    for u1, v1, u2, v2, s in rrc:
+        ax_img.add_patch(plt.Rectangle((u1, v1), u2 - u1, v2 - v1, fill=False, ec="magenta", lw=0.8))
+    draw_image(ax_img, P2, gt, "#00c000", lw=1.0)
+    draw_image(ax_img, P2, base, "#b0b0b0", ls="--", lw=0.8)
+    draw_image(ax_img, P2, fused, lambda b: PROV_COLOUR.get(prov.get(b["line"], "refined"), "#1f77ff"))
+    ax_img.set_xlim(0, W)
+    ax_img.set_ylim(H, 0)
+    ax_img.axis("off")
+    ax_img.set_title(f"KITTI tracking {a.seq} frame {a.frame}: ground truth (green), baseline (grey dashed), "
+                     f"fused refined (blue) / kept (orange), RRC 2D (magenta)", fontsize=10)
+
+    scan = os.path.join(tr, "velodyne", a.seq, f"{a.frame:06d}.bin")
+    if os.path.exists(scan):
+        pts = np.fromfile(scan, dtype=np.float32).reshape(-1, 4)
+        keep = (pts[:, 0] > -5) & (pts[:, 0] < 70) & (np.abs(pts[:, 1]) < 35)
+        ax_bev.scatter(pts[keep, 0], pts[keep, 1], s=0.05, c="#606060")
+    draw_bev(ax_bev, T_lidar_cam, gt, "#00c000", lw=1.0)
+    draw_bev(ax_bev, T_lidar_cam, base, "#b0b0b0", ls="--", lw=0.8)
+    draw_bev(ax_bev, T_lidar_cam, fused, lambda b: PROV_COLOUR.get(prov.get(b["line"], "refined"), "#1f77ff"))
+    ax_bev.set_xlim(-5, 70)
+    ax_bev.set_ylim(-25, 25)
+    ax_bev.set_aspect("equal")
+    ax_bev.set_xlabel("x forward (m, LiDAR)")
+    ax_bev.set_ylabel("y left (m)")
+    ax_bev.grid(alpha=0.3)
+    fig.savefig(a.out, dpi=110)
+    print(f"{a.out}: {len(gt)} ground truth, {len(base)} baseline, {len(fused)} fused, {len(rrc)} RRC boxes")
+
+
+if __name__ == "__main__":
+    main()
