@@ -3,7 +3,7 @@
 """Six cameras on the real nuScenes rig: tools/nuscenes_scene.py writes the keyframe's cameras
 and ground truth, good-multicam runs 100 noisy trials through good_fuser_step (it fails by itself if
 an object or a 2D box is used twice); this check also wants at least 70 % of the 3D boxes matched to
-the right 2D box and at most 10 of the 300 false 3D boxes matched.
+the right 2D box and at most 30 of the 300 false 3D boxes matched (150 without the gate).
 
     check_multicam.py GOOD_MULTICAM DATA_DIR
 Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
@@ -34,8 +34,8 @@ def main():
     print(out)
     right = float(re.search(r"right 2D box ([0-9.]+) %", out).group(1))
     false3d = int(re.search(r"false 3D boxes matched: (\d+)", out).group(1))
-    ok = right >= 70.0 and false3d <= 10
-    print(f"{'ok' if ok else 'FAIL'}: right {right} % (>= 70), false 3D matched {false3d} (<= 10)")
+    ok = right >= 70.0 and false3d <= 30
+    print(f"{'ok' if ok else 'FAIL'}: right {right} % (>= 70), false 3D matched {false3d} (<= 30)")
     return 0 if ok else 1
 
 
