@@ -15,17 +15,16 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import shared_data  # noqa: E402
 
 
 def main():
     exe, data = sys.argv[1], sys.argv[2]
     root = os.path.join(data, "kitti_tracking")
-    if not os.path.isdir(root):
-        if os.environ.get("CI"):
-            print(f"{root} is missing, and CI must have it")
-            return 1
-        print(f"SKIPPED: {root} not found (the real-data tests need ../shared/data beside the clone)")
-        return 77
+    rc = shared_data.missing(root)
+    if rc is not None:
+        return rc
     seqs = [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
     res, bad = {}, 0
     with tempfile.TemporaryDirectory() as tmp:

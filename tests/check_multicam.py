@@ -15,17 +15,16 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import shared_data  # noqa: E402
 
 
 def main():
     exe, data = sys.argv[1], sys.argv[2]
     info = os.path.join(data, "nuscenes", "mmdet3d_demo_sample", "info_mmdet3d_v1.1.json")
-    if not os.path.exists(info):
-        if os.environ.get("CI"):
-            print(f"{info} is missing, and CI must have it")
-            return 1
-        print(f"SKIPPED: {info} not found (the real-data tests need ../shared/data beside the clone)")
-        return 77
+    rc = shared_data.missing(info)
+    if rc is not None:
+        return rc
     with tempfile.TemporaryDirectory() as tmp:
         scene = os.path.join(tmp, "scene.txt")
         subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "nuscenes_scene.py"), info, scene],

@@ -135,7 +135,12 @@ int main(int argc, char **argv)
         else if (strcmp(a, "--no-kod") == 0) cfg.enable_kod = false;
         else if (strcmp(a, "--no-refine") == 0) cfg.enable_refine = false;
         else if (strcmp(a, "--no-add") == 0 || strcmp(a, "--no-track") == 0) { /* stages not built yet: off */ }
-        else if (strcmp(a, "--baseline") == 0) { cfg.enable_kod = false; cfg.enable_refine = false; }
+        else if (strcmp(a, "--baseline") == 0) {
+            /* every stage off: the 3D detections pass through with their own (normalised) score */
+            cfg.enable_match = false;
+            cfg.enable_kod = false;
+            cfg.enable_refine = false;
+        }
         else if (strcmp(a, "--quiet") == 0) quiet = 1;
         else if (ARG("--matching")) {
             if (strcmp(v, "one-sided") == 0) cfg.match.mode = GOOD_MATCH_ONE_SIDED;

@@ -23,7 +23,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 RUNGS = {
     "baseline": ("3D detections passed through (every stage off)", ["--baseline"]),
     "kod": ("+ keep-or-delete after the paper's mutual matching (no gate), refine off",
-            ["--no-refine", "--score-fuse", "lidar", "--gate-iou", "0", "--kod-thr", "Car=0.99"]),
+            ["--no-refine", "--score-fuse", "lidar", "--gate-iou", "0"]),
     "refine-paper": ("+ refine with the paper's weights against the flat ground plane (w_ground 2)",
                      ["--w-ground", "2", "--score-fuse", "lidar", "--gate-iou", "0"]),
     "refine": ("+ refine without the ground term (no ground stage yet)", ["--score-fuse", "lidar", "--gate-iou", "0"]),

@@ -47,6 +47,8 @@ typedef enum good_score_fuse {
 typedef struct good_fuser_config {
     good_match_config_t match;   /**< matching */
     good_refine_config_t refine; /**< refinement */
+    bool enable_match;           /**< match 3D to 2D boxes; false: every valid 3D box passes as kept with its
+                                      own score (the baseline); default true */
     bool enable_refine;          /**< refine matched boxes; default true */
     bool enable_kod;             /**< delete weak unmatched 3D boxes; default true */
     float kod_threshold[GOOD_MAX_CLASSES]; /**< delete an unmatched box below this normalised score */

@@ -21,6 +21,7 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
      * (Car moderate 89.2 -> 80.2, docs/EVALUATION.md): off by default here;
      * the paper's weight is refine.w_ground = 2.0. */
     cfg->refine.w_ground = 0.0f;
+    cfg->enable_match = true;
     cfg->enable_refine = true;
     cfg->enable_kod = true;
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
@@ -364,7 +365,7 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         }
         n2 = ingest_2d(f, c, fc, &s);
         f->n2d_valid[c] = (uint16_t)n2;
-        m = candidates(f, c, n3);
+        m = cfg->enable_match ? candidates(f, c, n3) : 0u;
         (void)good_match_step(&f->match, f->cand, m, f->b2, n2, f->pairs, GOOD_MAX_BOXES_3D, &np);
         for (p = 0; p < np; p++) {
             const size_t i3 = f->cand[f->pairs[p].cand].idx;
