@@ -34,6 +34,8 @@ good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
 good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
 good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
 
+good_add_test(test_kitti_io SOURCES test_kitti_io.c LIBS good_kitti_io LABELS unit)
+
 # real data (../shared/data): skipped with a message where it is absent, failing in CI (CI=true)
 set(GOOD_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared real data")
 add_executable(test_kitti_nomalloc test_kitti_nomalloc.c)

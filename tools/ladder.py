@@ -122,6 +122,13 @@ def main():
             row += [f"{res.get('center_distance_mAP', float('nan')):.2f}"]
             lines.append("| " + " | ".join(row) + " |")
         lines.append("")
+        lines.append("BEV AP R40 (%), easy / hard:\n")
+        lines.append("| rung | " + " | ".join(f"{c} BEV easy / hard" for c in classes) + " |")
+        lines.append("|" + "---|" * (1 + len(classes)))
+        for rung, (res, _) in results.items():
+            row = [rung] + [f"{fmt(ap(res, c, 'bev', 'easy'))} / {fmt(ap(res, c, 'bev', 'hard'))}" for c in classes]
+            lines.append("| " + " | ".join(row) + " |")
+        lines.append("")
         lines.append("Rungs: " + "; ".join(f"`{r}`: {RUNGS[r][0]}" for r in results) + ".\n")
         # accounting of the inputs for each rung
         lines.append("| rung | 3D in | matched | refined | kept | deleted | 2D in | 2D matched | 2D unmatched |"

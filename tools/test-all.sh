@@ -7,7 +7,7 @@
 #   host-asan     the same under ASan + UBSan
 #   aarch64       cross-built, tests under qemu-user
 #   armhf         cross-built (32-bit), tests under qemu-user
-# Ends with one line "all configurations: N passed, N failed".
+# Ends with one line "total: N passed, N failed" (every configuration's tests).
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -57,5 +57,5 @@ run_cfg armhf test
 echo
 echo "elapsed: $(( $(date +%s) - start )) s"
 [ "${#failed_cfgs[@]}" -eq 0 ] || echo "failed configurations: ${failed_cfgs[*]}"
-echo "all configurations: $total_pass passed, $total_fail failed"
+echo "total: $total_pass passed, $total_fail failed"
 [ "$total_fail" -eq 0 ]
