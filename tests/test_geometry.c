@@ -395,6 +395,10 @@ static void test_geometry_wrap_pi_in_range(void **state)
     good_assert_near_d(good_wrap_pi(2.0f * GOOD_PI_F + 0.25f), 0.25, 1e-6);
     good_assert_near_d(good_wrap_pi_d(-3.0 * GOOD_PI_D + 0.1), -GOOD_PI_D + 0.1, 1e-12);
     assert_true(isnan(good_wrap_pi(NAN)));
+    /* huge finite angles still land in range (found by the pipeline's garbage test) */
+    assert_true(good_wrap_pi(7.55578637e22f) >= -GOOD_PI_F && good_wrap_pi(7.55578637e22f) < GOOD_PI_F);
+    assert_true(good_wrap_pi(-3e38f) >= -GOOD_PI_F && good_wrap_pi(-3e38f) < GOOD_PI_F);
+    assert_true(good_wrap_pi_d(1e300) >= -GOOD_PI_D && good_wrap_pi_d(1e300) < GOOD_PI_D);
     assert_true(isnan(good_wrap_pi(INFINITY)));
     for (i = 0; i < 100000; i++) {
         const float a = (float)good_rng_uniform(&r, -1e4, 1e4);

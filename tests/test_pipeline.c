@@ -295,6 +295,77 @@ static void test_pipeline_zero_heap_per_frame(void **state)
     assert_true(matched > 500u);
 }
 
+/* Random garbage: every field drawn from normal values, extremes, NaN and Inf;
+ * counts up to twice the capacity; cameras present or not. Nothing crashes
+ * (ASan + UBSan in CI), every input is accounted for, every output is finite. */
+static float wild(good_rng_t *r, float lo, float hi)
+{
+    const double p = good_rng_uniform(r, 0, 1);
+    if (p < 0.03) return NAN;
+    if (p < 0.05) return INFINITY;
+    if (p < 0.07) return -INFINITY;
+    if (p < 0.09) return 1e30f;
+    if (p < 0.11) return -1e30f;
+    if (p < 0.13) return 1e-40f; /* denormal */
+    if (p < 0.15) return 0.0f;
+    return (float)good_rng_uniform(r, lo, hi);
+}
+
+static void test_pipeline_random_garbage_accounted(void **state)
+{
+    static good_box3d_t b3[2 * GOOD_MAX_BOXES_3D];
+    static good_box2d_t b2[2][2 * GOOD_MAX_BOXES_2D];
+    static good_object_t out[GOOD_MAX_OBJECTS];
+    good_rng_t r = {2024u};
+    int t;
+    (void)state;
+    for (t = 0; t < 1500; t++) {
+        good_frame_t fr;
+        good_fuse_stats_t s;
+        size_t n3 = (size_t)good_rng_uniform(&r, 0, 2 * GOOD_MAX_BOXES_3D), n, i, c;
+        memset(&fr, 0, sizeof fr);
+        for (i = 0; i < n3; i++) {
+            good_box3d_t *b = &b3[i];
+            b->center[0] = wild(&r, -80, 80);
+            b->center[1] = wild(&r, -40, 40);
+            b->center[2] = wild(&r, -3, 2);
+            b->size_m[0] = wild(&r, -1, 6);
+            b->size_m[1] = wild(&r, -1, 3);
+            b->size_m[2] = wild(&r, -1, 3);
+            b->yaw = wild(&r, -10, 10);
+            b->score = wild(&r, -5, 20);
+            b->class_id = (int16_t)good_rng_uniform(&r, -2, 10);
+        }
+        for (c = 0; c < 2; c++) {
+            const size_t n2 = (size_t)good_rng_uniform(&r, 0, 2 * GOOD_MAX_BOXES_2D);
+            for (i = 0; i < n2; i++) {
+                good_box2d_t *b = &b2[c][i];
+                b->u_min = wild(&r, -100, 1300);
+                b->v_min = wild(&r, -100, 400);
+                b->u_max = b->u_min + wild(&r, -20, 300);
+                b->v_max = b->v_min + wild(&r, -20, 200);
+                b->score = wild(&r, -1, 2);
+                b->class_id = (int16_t)good_rng_uniform(&r, -2, 10);
+            }
+            fr.cam[c].boxes = b2[c];
+            fr.cam[c].n_boxes = n2;
+            fr.cam[c].present = good_rng_uniform(&r, 0, 1) < 0.8;
+        }
+        fr.boxes3d = b3;
+        fr.n_boxes3d = n3;
+        assert_true(good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s) >= 0);
+        check_identity(&s);
+        for (i = 0; i < n; i++) {
+            const good_box3d_t *o = &out[i].box;
+            assert_true(isfinite(o->center[0]) && isfinite(o->center[1]) && isfinite(o->center[2]));
+            assert_true(o->size_m[0] > 0.0f && o->size_m[1] > 0.0f && o->size_m[2] > 0.0f);
+            assert_true(o->yaw >= -GOOD_PI_F && o->yaw < GOOD_PI_F);
+            assert_true(o->score >= 0.0f && o->score <= 1.0f);
+            assert_true(out[i].idx_3d >= 0 && (size_t)out[i].idx_3d < n3);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -304,6 +375,7 @@ int main(void)
         cmocka_unit_test(test_pipeline_bad_input_is_counted),
         cmocka_unit_test(test_pipeline_bad_calibration_rejected),
         cmocka_unit_test(test_pipeline_zero_heap_per_frame),
+        cmocka_unit_test(test_pipeline_random_garbage_accounted),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -15,7 +15,13 @@ float good_wrap_pi(float a)
     if (a >= -GOOD_PI_F && a < GOOD_PI_F) {
         return a;
     }
-    r = a - two_pi * floorf((a + GOOD_PI_F) / two_pi);
+    /* fmodf is exact, so this stays in range for any finite magnitude (a
+     * floor-based reduction loses all precision beyond about 1e7 rad) */
+    r = fmodf(a + GOOD_PI_F, two_pi);
+    if (r < 0.0f) {
+        r += two_pi;
+    }
+    r -= GOOD_PI_F;
     /* rounding can land exactly on +pi or just outside */
     if (r >= GOOD_PI_F) {
         r -= two_pi;
@@ -36,7 +42,11 @@ double good_wrap_pi_d(double a)
     if (a >= -GOOD_PI_D && a < GOOD_PI_D) {
         return a;
     }
-    r = a - two_pi * floor((a + GOOD_PI_D) / two_pi);
+    r = fmod(a + GOOD_PI_D, two_pi);
+    if (r < 0.0) {
+        r += two_pi;
+    }
+    r -= GOOD_PI_D;
     if (r >= GOOD_PI_D) {
         r -= two_pi;
     }
