@@ -1,34 +1,38 @@
-/* Quick start: the geometry kernel on two boxes seen by one camera. */
+/* Quick start: one camera, one frame, two LiDAR boxes and one image box. */
 #include <stdio.h>
 
 #include "good/good.h"
 
+static good_fuser_t fuser; /* the whole state (64 KB): static storage, no heap */
+
 int main(void)
 {
-    /* two cars in the LiDAR frame: centre (m), size l w h (m), yaw (rad) */
-    const good_box3d_t a = {{10.0f, 1.0f, -0.8f}, {4.2f, 1.8f, 1.5f}, 0.10f, 0.9f, GOOD_CLASS_CAR};
-    const good_box3d_t b = {{10.6f, 1.2f, -0.7f}, {4.0f, 1.7f, 1.6f}, 0.25f, 0.7f, GOOD_CLASS_CAR};
-    /* a pinhole camera looking along LiDAR +x: pixels from the LiDAR frame */
-    const float M[12] = {620.0f, -700.0f, 0.0f, 0.0f, 190.0f, 0.0f, -700.0f, 0.0f,
-                         1.0f, 0.0f, 0.0f, 0.0f};
-    good_box2d_t r;
-    uint32_t flags;
-    float bev, iou3d, giou;
-    good_status_t st;
-
-    if ((st = good_iou_bev(&a, &b, &bev)) < 0 || (st = good_iou_3d(&a, &b, &iou3d)) < 0 ||
-        (st = good_giou_3d(&a, &b, &giou)) < 0) {
-        fprintf(stderr, "iou: %s\n", good_status_str(st));
-        return 1;
-    }
-    printf("BEV IoU %.4f, 3D IoU %.4f, 3D GIoU %.4f\n", (double)bev, (double)iou3d, (double)giou);
-
-    st = good_project_box3d(M, 0.1f, &a, 1240.0f, 380.0f, &r, &flags);
-    if (st < 0 || !(flags & GOOD_PROJ_IN_IMAGE)) {
-        fprintf(stderr, "box a is not visible (%s)\n", good_status_str(st));
-        return 1;
-    }
-    printf("box a in the image: u %.1f..%.1f, v %.1f..%.1f px\n", (double)r.u_min,
-           (double)r.u_max, (double)r.v_min, (double)r.v_max);
+    static good_fuser_config_t cfg;
+    good_calib_t calib = {0};
+    good_camera_t *cam = &calib.cam[0];
+    /* pinhole 700 px looking along LiDAR +x: optical z = x, x_cam = -y, y_cam = -z */
+    const float P[12] = {700, 0, 620, 0, 0, 700, 190, 0, 0, 0, 1, 0};
+    const float R[9] = {0, -1, 0, 0, 0, -1, 1, 0, 0};
+    good_box3d_t boxes3d[2] = {{{15.0f, 1.0f, -0.9f}, {4.1f, 1.7f, 1.5f}, 0.1f, 8.0f, GOOD_CLASS_CAR},
+                               {{30.0f, -6.0f, -0.9f}, {4.0f, 1.7f, 1.5f}, 0.0f, -1.0f, GOOD_CLASS_CAR}};
+    good_box2d_t boxes2d[1] = {{510.0f, 190.0f, 625.0f, 265.0f, 0.95f, GOOD_CLASS_CAR}};
+    good_frame_t frame = {0};
+    good_object_t out[8];
+    good_fuse_stats_t st;
+    size_t n, i;
+    for (i = 0; i < 12; i++) cam->P[i] = P[i], cam->T_cam_lidar.R[i % 9] = R[i % 9];
+    cam->width_px = 1240.0f, cam->height_px = 380.0f, cam->class_mask = 1u << GOOD_CLASS_CAR;
+    calib.n_cameras = 1;
+    good_fuser_config_default(&cfg);
+    if (good_fuser_init(&fuser, &cfg, &calib) < 0) return 1;
+    frame.boxes3d = boxes3d, frame.n_boxes3d = 2;
+    frame.cam[0].boxes = boxes2d, frame.cam[0].n_boxes = 1, frame.cam[0].present = true;
+    if (good_fuser_step(&fuser, &frame, out, 8, &n, &st) < 0) return 1;
+    for (i = 0; i < n; i++)
+        printf("object %zu: %s from 3D box %d, x %.2f y %.2f l %.2f, score %.3f\n", i,
+               out[i].provenance == GOOD_PROV_REFINED ? "refined" : "kept", out[i].idx_3d,
+               (double)out[i].box.center[0], (double)out[i].box.center[1], (double)out[i].box.size_m[0],
+               (double)out[i].box.score);
+    printf("matched %u, deleted %u\n", st.n_matched, st.n_deleted);
     return 0;
 }

@@ -46,7 +46,7 @@ set_tests_properties(test_kitti_nomalloc PROPERTIES SKIP_RETURN_CODE 77 LABELS "
 
 # the quick start runs (under qemu too when cross-compiling)
 add_test(NAME example_quickstart COMMAND good-quickstart)
-set_tests_properties(example_quickstart PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BEV IoU 0\\.[0-9]+")
+set_tests_properties(example_quickstart PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "matched 1, deleted 1")
 
 # Host-only checks that run Python (the project's venv, made by tools/install-deps.sh).
 if(NOT CMAKE_CROSSCOMPILING)
