@@ -90,10 +90,11 @@ if(GOOD_TOP_LEVEL AND NOT GOOD_MINIMAL)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/good DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  # Exported so far: the core (the fusion stages link a private static NLopt
-  # archive whose export is still to be done).
-  install(TARGETS good_core EXPORT goodTargets
+  # The static libraries, and the static NLopt whose allocator is routed to
+  # the refine arena (installed as libgood_nlopt.a; goodConfig.cmake imports it).
+  install(TARGETS good_core good_match good_refine good_pipeline good EXPORT goodTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ${GOOD_NLOPT_LIBRARY} DESTINATION ${CMAKE_INSTALL_LIBDIR} RENAME libgood_nlopt.a)
   install(EXPORT goodTargets NAMESPACE good:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
   configure_package_config_file(cmake/goodConfig.cmake.in
     ${PROJECT_BINARY_DIR}/goodConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)

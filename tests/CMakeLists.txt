@@ -78,6 +78,11 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_multicam.py $<TARGET_FILE:good-multicam>
                    ${GOOD_SHARED_DATA})
   set_tests_properties(multicam_nuscenes PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
+  if(NOT GOOD_SANITIZE) # the consumer is built without the sanitizer runtime
+    add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh
+             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(install_consumer PROPERTIES LABELS integration PASS_REGULAR_EXPRESSION "matched 1, deleted 1")
+  endif()
   add_test(NAME memory_doc
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
                    $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)
