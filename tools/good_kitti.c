@@ -31,6 +31,7 @@ static void usage(void)
           "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
           "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
+          "              --kod-max-occlusion SHARE\n"
           "              --w-ground W  --w-ratio W\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL\n"
           "              --stats FILE  --objects FILE (provenance per result line)  --quiet\n",
@@ -153,6 +154,7 @@ int main(int argc, char **argv)
         else if (ARG("--maxeval")) cfg.refine.maxeval = (uint16_t)atoi(v);
         else if (ARG("--max-refine")) cfg.max_refine = (uint16_t)atoi(v);
         else if (ARG("--kod-min-height")) cfg.kod_min_height_px = strtof(v, NULL);
+        else if (ARG("--kod-max-occlusion")) cfg.kod_max_occlusion = strtof(v, NULL);
         else if (ARG("--vars")) cfg.refine.var_mask = (uint8_t)strtol(v, NULL, 0);
         else if (ARG("--w-ground")) cfg.refine.w_ground = strtof(v, NULL);
         else if (ARG("--w-ratio")) cfg.refine.w_ratio = strtof(v, NULL);

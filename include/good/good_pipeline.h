@@ -54,6 +54,8 @@ typedef struct good_fuser_config {
     float kod_threshold[GOOD_MAX_CLASSES]; /**< delete an unmatched box below this normalised score */
     float kod_min_height_px;     /**< ... only where its projected height is at least this (px): smaller
                                       boxes are ones the 2D detector could miss; >= 0 */
+    float kod_max_occlusion;     /**< ... and only where at most this share of its projection is covered by
+                                      nearer matched boxes, in [0, 1]; 1: occlusion not considered */
     good_score_map_t score3d;    /**< raw 3D score -> [0, 1] */
     good_score_map_t score2d;    /**< raw 2D score -> [0, 1] */
     uint8_t score_fuse;          /**< good_score_fuse_t for refined objects */
