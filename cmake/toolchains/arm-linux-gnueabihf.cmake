@@ -1,22 +1,7 @@
 # SPDX-License-Identifier: MIT
-# Cross-compile for 32-bit ARM Linux (hard float) with Debian's gcc-arm-linux-gnueabihf; target
-# libraries come from Debian multiarch (:armhf) and, for LCM (not multi-arch),
-# from the private sysroot that tools/install-deps.sh unpacks. ctest runs the
-# tests through qemu-user.
-set(CMAKE_SYSTEM_NAME Linux)
-set(CMAKE_SYSTEM_PROCESSOR armv7)
+# 32-bit ARM Linux, hard float (Debian's gcc-arm-linux-gnueabihf, :armhf libraries, qemu-arm).
 set(GOOD_TRIPLE arm-linux-gnueabihf)
-set(CMAKE_C_COMPILER ${GOOD_TRIPLE}-gcc)
-set(CMAKE_CXX_COMPILER ${GOOD_TRIPLE}-g++)
-set(CMAKE_LIBRARY_ARCHITECTURE ${GOOD_TRIPLE})
-get_filename_component(GOOD_SRC_ROOT "${CMAKE_CURRENT_LIST_DIR}/../.." ABSOLUTE)
-set(GOOD_LCM_SYSROOT "${GOOD_SRC_ROOT}/build/sysroot-lcm-armhf")
-set(CMAKE_FIND_ROOT_PATH /usr/${GOOD_TRIPLE} /usr "${GOOD_LCM_SYSROOT}/usr")
-set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
-set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
-set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
-set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
-set(ENV{PKG_CONFIG_LIBDIR}
-    "${GOOD_LCM_SYSROOT}/usr/lib/${GOOD_TRIPLE}/pkgconfig:/usr/lib/${GOOD_TRIPLE}/pkgconfig:/usr/share/pkgconfig")
-set(CMAKE_CROSSCOMPILING_EMULATOR
-    "qemu-arm-static;-L;/usr/${GOOD_TRIPLE};-E;LD_LIBRARY_PATH=/usr/lib/${GOOD_TRIPLE}:/lib/${GOOD_TRIPLE}:${GOOD_LCM_SYSROOT}/usr/lib/${GOOD_TRIPLE}")
+set(GOOD_PROCESSOR armv7)
+set(GOOD_QEMU qemu-arm-static)
+set(GOOD_DEB_ARCH armhf)
+include(${CMAKE_CURRENT_LIST_DIR}/linux-cross.cmake)
