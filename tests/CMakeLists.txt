@@ -14,6 +14,14 @@ target_compile_definitions(good_core_ut PRIVATE UNIT_TESTING)
 target_link_libraries(good_core_ut PUBLIC good::cmocka m)
 good_target_warnings(good_core_ut)
 
+# The core and match built with a user capacity header.
+add_library(good_core_usercfg STATIC ${GOOD_CORE_SOURCES} ${PROJECT_SOURCE_DIR}/lib/match/match.c)
+target_include_directories(good_core_usercfg PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/data
+                           PRIVATE ${PROJECT_SOURCE_DIR}/lib/core)
+target_compile_definitions(good_core_usercfg PUBLIC GOOD_USER_CONFIG=user_cfg.h)
+target_link_libraries(good_core_usercfg PUBLIC m)
+good_target_warnings(good_core_usercfg)
+
 # good_add_test(NAME SOURCES... LIBS ... LABELS ...)
 function(good_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -34,6 +42,7 @@ good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
 good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
 good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
 
+good_add_test(test_user_config SOURCES test_user_config.c LIBS good_core_usercfg LABELS unit)
 good_add_test(test_kitti_io SOURCES test_kitti_io.c LIBS good_kitti_io LABELS unit)
 
 # real data (../shared/data): skipped with a message where it is absent, failing in CI (CI=true)
