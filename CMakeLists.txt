@@ -92,7 +92,7 @@ if(GOOD_TOP_LEVEL AND NOT GOOD_MINIMAL)
   install(DIRECTORY include/good DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   # The static libraries, and the static NLopt whose allocator is routed to
   # the refine arena (installed as libgood_nlopt.a; goodConfig.cmake imports it).
-  install(TARGETS good_core good_match good_refine good_pipeline good EXPORT goodTargets
+  install(TARGETS good_core good_match good_ground good_refine good_pipeline good EXPORT goodTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES ${GOOD_NLOPT_LIBRARY} DESTINATION ${CMAKE_INSTALL_LIBDIR} RENAME libgood_nlopt.a)
   install(EXPORT goodTargets NAMESPACE good:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)

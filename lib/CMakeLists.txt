@@ -14,6 +14,7 @@ endfunction()
 
 # match is plain C99 with no external library: part of the bare-metal build too
 good_stage(match SOURCES match/match.c)
+good_stage(ground SOURCES ground/ground.c)
 if(NOT GOOD_MINIMAL)
   good_stage(refine SOURCES refine/refine.c refine/nlopt_arena.c DEPS good::nlopt_arena_lib)
   target_include_directories(good_refine PRIVATE ${PROJECT_SOURCE_DIR}/lib/refine)
@@ -24,7 +25,7 @@ endif()
 # The umbrella: everything a user links.
 add_library(good INTERFACE)
 add_library(good::good ALIAS good)
-target_link_libraries(good INTERFACE good_core)
+target_link_libraries(good INTERFACE good_core good_ground)
 if(NOT GOOD_MINIMAL)
   target_link_libraries(good INTERFACE good_pipeline)
 endif()

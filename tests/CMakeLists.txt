@@ -42,6 +42,7 @@ good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
 good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
 good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
 
+good_add_test(test_ground SOURCES test_ground.c LIBS good::ground LABELS "unit;nomalloc")
 good_add_test(test_user_config SOURCES test_user_config.c LIBS good_core_usercfg LABELS unit)
 good_add_test(test_kitti_io SOURCES test_kitti_io.c LIBS good_kitti_io LABELS unit)
 
@@ -92,6 +93,10 @@ if(NOT CMAKE_CROSSCOMPILING)
              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
     set_tests_properties(install_consumer PROPERTIES LABELS integration PASS_REGULAR_EXPRESSION "matched 1, deleted 1")
   endif()
+  add_test(NAME ground_vs_gt
+           COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval_ground.py $<TARGET_FILE:good-ground>
+                   --data ${GOOD_SHARED_DATA} --check)
+  set_tests_properties(ground_vs_gt PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
   add_test(NAME memory_doc
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
                    $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)

@@ -36,3 +36,7 @@ good_target_warnings(good-bench-fusion)
 add_executable(good-multicam multicam.c)
 target_link_libraries(good-multicam PRIVATE good::good m)
 good_target_warnings(good-multicam)
+
+add_executable(good-ground good_ground.c)
+target_link_libraries(good-ground PRIVATE good::ground)
+good_target_warnings(good-ground)

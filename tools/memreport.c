@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "good/good.h"
+#include "good/good_ground.h"
 #include "good/good_pipeline.h"
 
 #define ROW_CAP(name) printf("| `%s` | %ld |\n", #name, (long)(name))
@@ -38,5 +39,12 @@ int main(void)
     ROW_TYPE(good_refine_state_t);
     ROW_TYPE(good_fuser_config_t);
     ROW_TYPE(good_fuser_t);
+    ROW_TYPE(good_ground_state_t);
+    {
+        good_ground_config_t gc;
+        good_ground_config_default(&gc);
+        printf("| ground workspace, default config (200 x 200 cells) | %lu |\n",
+               (unsigned long)good_ground_workspace_bytes(&gc));
+    }
     return 0;
 }

@@ -5,6 +5,7 @@
 #include "good/good_config.h"
 #include "good/good_types.h"
 #include "good/good_geometry.h"
+#include "good/good_ground.h"
 #include "good/good_match.h"
 #include "good/good_pipeline.h"
 #include "good/good_refine.h"

@@ -1,0 +1,136 @@
+/* SPDX-License-Identifier: MIT */
+/* Ground grid: flat and sloped ground, a car-sized block, kerb, bad points, empty scan, no heap. */
+#include "good_test.h"
+
+#include <string.h>
+
+#include "good/good_ground.h"
+#include "heap_guard.h"
+
+#define NPTS 60000
+static float g_pts[NPTS * 4];
+static float g_ws[200 * 200 * 3];
+static good_ground_config_t g_cfg;
+static good_ground_state_t g_st;
+
+static int setup(void **state)
+{
+    (void)state;
+    good_ground_config_default(&g_cfg);
+    return good_ground_init(&g_st, &g_cfg, g_ws, sizeof g_ws) == GOOD_OK ? 0 : -1;
+}
+
+/* ground z = z0 + sx x on a ring of radii 3..40 m, plus a 4 x 2 x 1.5 m box at (15, 0) */
+static size_t scene(float z0, float sx, bool with_box, good_rng_t *r)
+{
+    size_t n = 0;
+    while (n < NPTS - 2000) {
+        const float x = (float)good_rng_uniform(r, -40, 40), y = (float)good_rng_uniform(r, -40, 40);
+        if (x * x + y * y < 9.0f) continue;
+        if (with_box && x > 13.0f && x < 17.0f && y > -1.0f && y < 1.0f) continue; /* shadowed by the box */
+        g_pts[4 * n + 0] = x;
+        g_pts[4 * n + 1] = y;
+        g_pts[4 * n + 2] = z0 + sx * x + (float)good_rng_uniform(r, -0.02, 0.02);
+        g_pts[4 * n + 3] = 0.0f;
+        n++;
+    }
+    if (with_box) {
+        for (; n < NPTS; n++) { /* returns from the box's surfaces, 0.3 .. 1.5 m above the ground */
+            const float x = (float)good_rng_uniform(r, 13, 17), y = (float)good_rng_uniform(r, -1, 1);
+            g_pts[4 * n + 0] = x;
+            g_pts[4 * n + 1] = y;
+            g_pts[4 * n + 2] = z0 + sx * x + (float)good_rng_uniform(r, 0.3, 1.5);
+            g_pts[4 * n + 3] = 0.0f;
+        }
+    }
+    return n;
+}
+
+static void test_ground_flat_and_box(void **state)
+{
+    good_rng_t r = {3u};
+    const size_t n = scene(-1.7f, 0.0f, true, &r);
+    const float on_box[3] = {15.0f, 0.0f, -1.0f};
+    (void)state;
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    good_assert_near_d(good_ground_z(&g_st, 10.0f, 5.0f), -1.7, 0.05);
+    /* under the box: no ground return, the box's cells are cleared and filled from around */
+    good_assert_near_d(good_ground_z(&g_st, 15.0f, 0.0f), -1.7, 0.05);
+    good_assert_near_d(good_ground_height(&g_st, on_box), 0.7, 0.05);
+    good_assert_near_d(good_ground_mean_z(&g_st, 15.0f, 0.0f, 2.0f), -1.7, 0.05);
+    /* outside the grid: the plane */
+    good_assert_near_d(good_ground_z(&g_st, 200.0f, 0.0f), -1.73, 1e-6);
+}
+
+static void test_ground_slope_followed(void **state)
+{
+    good_rng_t r = {4u};
+    const size_t n = scene(-1.7f, 0.03f, false, &r); /* a 3 % road slope */
+    (void)state;
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    good_assert_near_d(good_ground_z(&g_st, 30.0f, 0.0f), -1.7 + 0.9, 0.06);
+    good_assert_near_d(good_ground_z(&g_st, -30.0f, 0.0f), -1.7 - 0.9, 0.06);
+}
+
+static void test_ground_bad_points_and_empty_scan(void **state)
+{
+    good_rng_t r = {5u};
+    size_t n = scene(-1.7f, 0.0f, false, &r);
+    (void)state;
+    g_pts[0] = NAN;
+    g_pts[5] = INFINITY;
+    g_pts[4 * 7 + 2] = -1e30f; /* far below: outside the height band */
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    assert_int_equal(g_st.n_points_rejected, 2);
+    good_assert_near_d(good_ground_z(&g_st, 10.0f, 5.0f), -1.7, 0.05);
+    /* empty scan: the plane everywhere */
+    assert_int_equal(good_ground_step(&g_st, NULL, 0, 4), GOOD_OK);
+    good_assert_near_d(good_ground_z(&g_st, 10.0f, 5.0f), -1.73, 1e-6);
+    assert_true(isnan(good_ground_z(&g_st, NAN, 0.0f)));
+    n = 0;
+}
+
+static void test_ground_config_and_workspace(void **state)
+{
+    good_ground_config_t c;
+    good_ground_state_t st;
+    (void)state;
+    good_ground_config_default(&c);
+    assert_int_equal(good_ground_workspace_bytes(&c), GOOD_GROUND_WORKSPACE_BYTES(200, 200));
+    assert_int_equal(good_ground_init(&st, &c, g_ws, 100), GOOD_ERR_WORKSPACE);
+    c.cell_m = 0.0f;
+    assert_int_equal(good_ground_init(&st, &c, g_ws, sizeof g_ws), GOOD_ERR_INVAL);
+    good_ground_config_default(&c);
+    c.clear_radius_cells = 0;
+    assert_int_equal(good_ground_init(&st, &c, g_ws, sizeof g_ws), GOOD_ERR_INVAL);
+}
+
+static void test_ground_zero_heap(void **state)
+{
+    good_rng_t r = {6u};
+    const size_t n = scene(-1.7f, 0.0f, true, &r);
+    good_heap_counts_t c;
+    float s = 0.0f;
+    int k;
+    (void)state;
+    good_heap_guard_begin();
+    for (k = 0; k < 5; k++) {
+        (void)good_ground_step(&g_st, g_pts, n, 4);
+        s += good_ground_mean_z(&g_st, 10.0f, 0.0f, 1.0f);
+    }
+    c = good_heap_guard_end();
+    assert_int_equal(good_heap_calls(&c), 0);
+    assert_true(isfinite(s));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ground_flat_and_box),
+        cmocka_unit_test(test_ground_slope_followed),
+        cmocka_unit_test(test_ground_bad_points_and_empty_scan),
+        cmocka_unit_test(test_ground_config_and_workspace),
+        cmocka_unit_test(test_ground_zero_heap),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
