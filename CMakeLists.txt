@@ -82,9 +82,9 @@ if(NOT CMAKE_SIZE)
   find_program(CMAKE_SIZE NAMES ${_size_names} REQUIRED)
 endif()
 add_custom_target(good_size ALL
-  COMMAND ${CMAKE_SIZE} -t $<TARGET_FILE:good_core> $<TARGET_FILE:good_match>
-  DEPENDS good_core good_match
-  COMMENT "Code size of good_core and good_match (text/data/bss, bytes)")
+  COMMAND ${CMAKE_SIZE} -t $<TARGET_FILE:good_core> $<TARGET_FILE:good_match> $<TARGET_FILE:good_ground>
+  DEPENDS good_core good_match good_ground
+  COMMENT "Code size of the C99 stages without external libraries: core, match, ground (text/data/bss, bytes)")
 
 if(GOOD_TOP_LEVEL AND NOT GOOD_MINIMAL)
   include(GNUInstallDirs)
