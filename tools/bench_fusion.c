@@ -166,13 +166,14 @@ int main(int argc, char **argv)
         const int n_eval = 200000;
         float sink = 0.0f;
         good_box3d_t det = {{15, 1, -0.9f}, {4, 1.7f, 1.5f}, 0.2f, 1, GOOD_CLASS_CAR};
+        float M[12];
         memset(&pr, 0, sizeof pr);
         pr.det = det;
-        pr.M_img_lidar = fuser.M[0];
-        good_camera_matrix(&seq[0].good_calib.cam[0], fuser.M[0]);
+        good_camera_matrix(&seq[0].good_calib.cam[0], M);
+        pr.M_img_lidar = M;
         pr.width_px = 1242;
         pr.height_px = 375;
-        (void)good_project_box3d(fuser.M[0], 0.1f, &det, 1242, 375, &pr.box2d, &fl);
+        (void)good_project_box3d(M, 0.1f, &det, 1242, 375, &pr.box2d, &fl);
         x = det;
         t0 = now_ns();
         for (i = 0; i < n_eval; i++) {

@@ -17,18 +17,8 @@ import time
 
 import numpy as np
 
-
-def calib(path):
-    v = {}
-    for line in open(path):
-        if ":" in line:
-            k, x = line.split(":", 1)
-            v[k.strip()] = np.array([float(t) for t in x.split()])
-    R0 = np.eye(4)
-    R0[:3, :3] = v.get("R0_rect", v.get("R_rect")).reshape(3, 3)
-    Tr = np.eye(4)
-    Tr[:3, :4] = v.get("Tr_velo_to_cam", v.get("Tr_velo_cam")).reshape(3, 4)
-    return np.linalg.inv(R0 @ Tr)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_kitti import read_calib  # noqa: E402  (P2, T_cam_lidar, T_lidar_cam)
 
 
 def boxes(label_path, T_lidar_cam, frame=None):
@@ -90,7 +80,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for scan, label, cal, frame in scans:
             pts = np.fromfile(scan, dtype=np.float32).reshape(-1, 4)
-            T = calib(cal)
+            T = read_calib(cal)[2]
             bx = boxes(label, T, frame)
             q = os.path.join(tmp, "q.txt")
             with open(q, "w") as fq:

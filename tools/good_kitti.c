@@ -12,7 +12,6 @@
  * as label_02). Counters of the whole sequence go to stderr (or --stats).
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,6 +101,7 @@ int main(int argc, char **argv)
     good_calib_t calib;
     kitti_calib_t kc;
     kitti_seq_t ks;
+    float M_img_lidar[12];
     int i, n_frames, frame, quiet = 0, img_w, img_h;
     FILE *out;
     totals_t tot;
@@ -195,6 +195,7 @@ int main(int argc, char **argv)
     img_w = ks.img_w;
     img_h = ks.img_h;
     n_frames = ks.n_frames;
+    good_camera_matrix(&calib.cam[0], M_img_lidar);
     if ((st = good_fuser_init(&fuser, &cfg, &calib)) < 0) {
         fprintf(stderr, "good-kitti: good_fuser_init: %s\n", good_status_str(st));
         return 1;
@@ -244,7 +245,7 @@ int main(int argc, char **argv)
             uint32_t fl = 0;
             double alpha;
             kitti_lidar_to_cam(&kc, &o->box, &cb);
-            if (good_project_box3d(fuser.M[0], 0.1f, &o->box, (float)img_w, (float)img_h, &r, &fl) < 0 ||
+            if (good_project_box3d(M_img_lidar, 0.1f, &o->box, (float)img_w, (float)img_h, &r, &fl) < 0 ||
                 !(fl & GOOD_PROJ_IN_IMAGE)) {
                 r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
             }

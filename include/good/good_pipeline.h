@@ -132,7 +132,6 @@ typedef struct good_fuser {
     int16_t best_pos2d[GOOD_MAX_BOXES_3D];   /**< its position in that camera's validated list */
     uint8_t used2d[GOOD_MAX_CAMERAS][GOOD_MAX_BOXES_2D];
     uint16_t n2d_valid[GOOD_MAX_CAMERAS];
-    uint32_t frames;
 } good_fuser_t;
 
 /** @brief Defaults: the paper's matching and refine weights, KITTI-like score maps. */

@@ -173,7 +173,6 @@ good_status_t good_ground_step(good_ground_state_t *st, const float *pts, size_t
             if (st->z[i] - st->lo2[i] > lim) {
                 st->z[i] = NAN;
             }
-            st->lo2[i] = 0.0f;
         }
     }
     /* bounded fill: every empty cell takes the value of its nearest cell with

@@ -525,7 +525,6 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         s.n_unmatched_2d += (uint32_t)f->n2d_valid[c] - used;
     }
     s.t_total_us = now(cfg) - t_start;
-    f->frames++;
     truncated = s.drop_3d_capacity > 0u || s.drop_2d_capacity > 0u || s.drop_3d_output > 0u;
     if (stats != NULL) {
         *stats = s;

@@ -98,6 +98,9 @@ extern "C" {
     (GOOD_NLOPT_ARENA_SETUP_BYTES(n) + GOOD_NLOPT_ARENA_CALL_BYTES(n) + GOOD_NLOPT_ARENA_MSG_RESERVE \
      + GOOD_NLOPT_ARENA_ALIGN)
 
+/* The arena and its counters. The "allocations" and "frees" counted here are
+ * NLopt's calls into good_nlopt_*, served from the caller's buffer: nothing
+ * here touches the heap, at init or per optimisation. */
 typedef struct good_nlopt_arena {
     unsigned char *buf; /* 16-byte aligned start of the main region */
     size_t cap;         /* bytes of the main region */

@@ -64,11 +64,10 @@ static bool cfg_ok(const good_refine_config_t *c)
            c->w_near > 0.0f && isfinite(c->w_near);
 }
 
-/* The box for scaled variables u (each in [-1, 1]). */
-static void box_from_u(const good_refine_state_t *st, const double *u, good_box3d_t *x)
+/* The box for scaled variables u (each in [-1, 1]) around the detection d. */
+static void box_from_u(const good_refine_state_t *st, const good_box3d_t *d, const double *u, good_box3d_t *x)
 {
     const good_refine_config_t *c = st->cfg;
-    const good_box3d_t *d = &st->prob->det;
     double full[7] = {0, 0, 0, 0, 0, 0, 0};
     uint8_t k;
     for (k = 0; k < st->n_vars; k++) {
@@ -117,7 +116,7 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     (void)n;
     (void)grad; /* BOBYQA is derivative-free */
     st->n_evals++;
-    box_from_u(st, u, &x);
+    box_from_u(st, &st->prob->det, u, &x);
     return (double)good_refine_cost(st->cfg, st->prob, &x);
 }
 
@@ -218,14 +217,12 @@ good_status_t good_refine_step(good_refine_state_t *st, const good_refine_proble
     good_nlopt_arena_unbind();
     res->n_evals = (uint16_t)(st->n_evals > 65535u ? 65535u : st->n_evals);
     res->nlopt_code = (int16_t)r;
-    st->prob = NULL;
+    st->prob = NULL; /* the problem is the caller's: not kept past this call */
     if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) {
         res->cost_after = res->cost_before;
         return GOOD_ERR_OPTIM;
     }
-    st->prob = prob;
-    box_from_u(st, u, &res->box);
-    st->prob = NULL;
+    box_from_u(st, &prob->det, u, &res->box);
     res->cost_after = (float)f;
     if (!(res->cost_after <= res->cost_before)) { /* BOBYQA returns its best point; keep the detection otherwise */
         res->box = prob->det;
