@@ -25,8 +25,14 @@ target_include_directories(good_kitti_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(good_kitti_io PUBLIC good::core m)
 good_target_warnings(good_kitti_io)
 
+# The stage switches and extensions every fusion tool takes (good-kitti, good-replay)
+add_library(good_fuse_cli STATIC fuse_cli.c)
+target_include_directories(good_fuse_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(good_fuse_cli PUBLIC good::good good_kitti_io)
+good_target_warnings(good_fuse_cli)
+
 add_executable(good-kitti good_kitti.c)
-target_link_libraries(good-kitti PRIVATE good::good good_kitti_io)
+target_link_libraries(good-kitti PRIVATE good::good good_kitti_io good_fuse_cli)
 good_target_warnings(good-kitti)
 
 add_executable(good-bench-fusion bench_fusion.c)

@@ -20,21 +20,13 @@
 
 #include "good/good.h"
 #include "good/good_pipeline.h"
+#include "fuse_cli.h"
 #include "kitti_io.h"
 
 static void usage(void)
 {
-    fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n"
-          "  stage switches: --no-kod --no-refine --no-add --no-track --baseline (every stage off)\n"
-          "  --matching one-sided|mutual   (default mutual)\n"
-          "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
-          "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
-          "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
-          "              --kod-max-occlusion SHARE\n"
-          "              --w-ground W  --w-ratio W\n"
-          "              --bound-xy M  --bound-yaw R  --bound-size REL\n"
-          "              --stats FILE  --objects FILE (provenance per result line)  --quiet\n",
-          stderr);
+    fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n", stderr);
+    fuse_cli_usage(stderr);
 }
 
 static int64_t clock_us(void *ctx)
@@ -73,108 +65,43 @@ static void print_stats(FILE *f, const totals_t *t, int frames, double us_total,
     fprintf(f, "step_us_mean %.1f\nstep_us_max %.1f\n", frames ? us_total / frames : 0.0, us_max);
 }
 
-static int parse_class_thr(const char *s, float *thr)
-{
-    char name[32];
-    const char *eq = strchr(s, '=');
-    int c;
-    if (eq == NULL || (size_t)(eq - s) >= sizeof name) {
-        return -1;
-    }
-    memcpy(name, s, (size_t)(eq - s));
-    name[eq - s] = '\0';
-    c = kitti_class_id(name);
-    if (c < 0) {
-        return -1;
-    }
-    thr[c] = strtof(eq + 1, NULL);
-    return 0;
-}
-
 int main(int argc, char **argv)
 {
-    const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path = NULL;
-    const char *objects_path = NULL;
+    const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path;
+    const char *objects_path;
+    static fuse_cli_t opt; /* the config lives here: the fuser keeps a pointer to it */
     FILE *objects = NULL;
     static good_fuser_t fuser; /* the library's state: static storage */
-    static good_fuser_config_t cfg;
     good_calib_t calib;
     kitti_calib_t kc;
     kitti_seq_t ks;
     float M_img_lidar[12];
-    int i, n_frames, frame, quiet = 0, img_w, img_h;
+    int i, n_frames, frame, quiet, img_w, img_h;
     FILE *out;
     totals_t tot;
     double us_total = 0.0, us_max = 0.0;
     good_status_t st;
 
-    good_fuser_config_default(&cfg);
-    cfg.clock_us = clock_us;
-    /* per-detector defaults, set before the arguments so that these override them */
-    for (i = 1; i + 1 < argc; i++) {
-        if (strcmp(argv[i], "--det3d") == 0 && strcmp(argv[i + 1], "pointgnn") == 0) {
-            /* Point-GNN's raw scores are about 0..160; on the dev sequences noisy-OR
-             * ranked best, and keep-or-delete above 0.3 cost BEV hard AP (docs/EVALUATION.md) */
-            cfg.score3d.kind = GOOD_SCORE_LOGISTIC;
-            cfg.score3d.offset = 25.0f; /* about the median raw score: 0.5 */
-            cfg.score3d.scale = 20.0f;  /* the 90th percentile (95) maps to 0.97, not to 1 - 1e-7 */
-            cfg.score_fuse = GOOD_FUSE_NOISY_OR;
-            cfg.kod_threshold[GOOD_CLASS_CAR] = 0.3f;
-        }
-    }
+    fuse_cli_init(&opt, argc, argv);
+    opt.cfg.clock_us = clock_us;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int r = fuse_cli_arg(&opt, argc, argv, &i);
 #define ARG(name) (strcmp(a, name) == 0 && v != NULL && (i++, 1))
+        if (r > 0) continue;
+        if (r < 0) { usage(); return 2; }
         if (ARG("--root")) root = v;
         else if (ARG("--seq")) seq = v;
         else if (ARG("--det3d")) det3d = v;
         else if (ARG("--det2d")) det2d = v;
         else if (ARG("--out")) out_path = v;
-        else if (ARG("--stats")) stats_path = v;
-        else if (ARG("--objects")) objects_path = v;
-        else if (strcmp(a, "--no-kod") == 0) cfg.enable_kod = false;
-        else if (strcmp(a, "--no-refine") == 0) cfg.enable_refine = false;
-        else if (strcmp(a, "--no-add") == 0 || strcmp(a, "--no-track") == 0) { /* stages not built yet: off */ }
-        else if (strcmp(a, "--baseline") == 0) {
-            /* every stage off: the 3D detections pass through with their own (normalised) score */
-            cfg.enable_match = false;
-            cfg.enable_kod = false;
-            cfg.enable_refine = false;
-        }
-        else if (strcmp(a, "--quiet") == 0) quiet = 1;
-        else if (ARG("--matching")) {
-            if (strcmp(v, "one-sided") == 0) cfg.match.mode = GOOD_MATCH_ONE_SIDED;
-            else if (strcmp(v, "mutual") == 0) cfg.match.mode = GOOD_MATCH_MUTUAL;
-            else { usage(); return 2; }
-        }
-        else if (ARG("--alpha")) cfg.match.alpha = strtof(v, NULL);
-        else if (ARG("--gate-rel")) cfg.match.gate_rel = strtof(v, NULL);
-        else if (ARG("--gate-iou")) cfg.match.gate_iou = strtof(v, NULL);
-        else if (ARG("--maxeval")) cfg.refine.maxeval = (uint16_t)atoi(v);
-        else if (ARG("--max-refine")) cfg.max_refine = (uint16_t)atoi(v);
-        else if (ARG("--kod-min-height")) cfg.kod_min_height_px = strtof(v, NULL);
-        else if (ARG("--kod-max-occlusion")) cfg.kod_max_occlusion = strtof(v, NULL);
-        else if (ARG("--vars")) cfg.refine.var_mask = (uint8_t)strtol(v, NULL, 0);
-        else if (ARG("--w-ground")) cfg.refine.w_ground = strtof(v, NULL);
-        else if (ARG("--w-ratio")) cfg.refine.w_ratio = strtof(v, NULL);
-        else if (ARG("--bound-xy")) cfg.refine.bound_xy_m = strtof(v, NULL);
-        else if (ARG("--bound-yaw")) cfg.refine.bound_yaw_rad = strtof(v, NULL);
-        else if (ARG("--bound-size")) cfg.refine.bound_size_rel = strtof(v, NULL);
-        else if (ARG("--score-boost")) cfg.score_boost = strtof(v, NULL);
-        else if (ARG("--score-fuse")) {
-            if (strcmp(v, "lidar") == 0) cfg.score_fuse = GOOD_FUSE_LIDAR;
-            else if (strcmp(v, "noisy-or") == 0) cfg.score_fuse = GOOD_FUSE_NOISY_OR;
-            else if (strcmp(v, "mean") == 0) cfg.score_fuse = GOOD_FUSE_MEAN;
-            else if (strcmp(v, "boost") == 0) cfg.score_fuse = GOOD_FUSE_BOOST;
-            else { usage(); return 2; }
-        }
-        else if (ARG("--kod-thr")) {
-            if (parse_class_thr(v, cfg.kod_threshold) != 0) { usage(); return 2; }
-        }
         else { fprintf(stderr, "good-kitti: unknown or incomplete argument '%s'\n", a); usage(); return 2; }
 #undef ARG
     }
+    stats_path = opt.stats_path;
+    objects_path = opt.objects_path;
+    quiet = opt.quiet;
     if (!root || !seq || !det3d || !det2d || !out_path) {
         usage();
         return 2;
@@ -196,7 +123,7 @@ int main(int argc, char **argv)
     img_h = ks.img_h;
     n_frames = ks.n_frames;
     good_camera_matrix(&calib.cam[0], M_img_lidar);
-    if ((st = good_fuser_init(&fuser, &cfg, &calib)) < 0) {
+    if ((st = good_fuser_init(&fuser, &opt.cfg, &calib)) < 0) {
         fprintf(stderr, "good-kitti: good_fuser_init: %s\n", good_status_str(st));
         return 1;
     }
