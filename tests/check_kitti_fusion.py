@@ -44,8 +44,11 @@ def main():
                 lhs2 = n["n_in_2d"]
                 rhs2 = sum(n[k] for k in ("drop_2d_invalid", "drop_2d_class", "drop_2d_capacity", "drop_2d_camera",
                                           "drop_2d_outside", "n_matched_2d", "n_unmatched_2d"))
-                if lhs != rhs or lhs2 != rhs2:
-                    print(f"FAIL {name} {s}: 3D {lhs} != {rhs} or 2D {lhs2} != {rhs2}")
+                lhs3 = n["n_unmatched_2d"]
+                rhs3 = sum(n[k] for k in ("n_added", "add_off", "add_ineligible", "add_explained", "add_horizon",
+                                          "add_no_points", "add_duplicate", "add_capacity"))
+                if lhs != rhs or lhs2 != rhs2 or lhs3 != rhs3:
+                    print(f"FAIL {name} {s}: 3D {lhs} != {rhs} or 2D {lhs2} != {rhs2} or unmatched 2D {lhs3} != {rhs3}")
                     bad += 1
             js = os.path.join(tmp, name + ".json")
             subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "kitti_eval.py"), "--root", root,

@@ -26,6 +26,7 @@ static void camera_along(good_camera_t *c, float yaw)
 static good_calib_t g_calib;
 static good_fuser_config_t g_cfg;
 static good_fuser_t g_fuser;
+static float g_ws[(200u * 200u * 12u + GOOD_ADD_WORKSPACE_BYTES(512)) / sizeof(float) + 16u];
 
 static int setup(void **state)
 {
@@ -35,7 +36,11 @@ static int setup(void **state)
     camera_along(&g_calib.cam[1], GOOD_PI_F / 4.0f); /* overlaps camera 0 */
     g_calib.n_cameras = 2;
     good_fuser_config_default(&g_cfg);
-    return good_fuser_init(&g_fuser, &g_cfg, &g_calib) == GOOD_OK ? 0 : -1;
+    if (good_fuser_init(&g_fuser, &g_cfg, &g_calib) != GOOD_OK) {
+        return -1;
+    }
+    assert_true(good_fuser_workspace_bytes(&g_cfg) <= sizeof g_ws);
+    return good_fuser_set_workspace(&g_fuser, g_ws, sizeof g_ws) == GOOD_OK ? 0 : -1;
 }
 
 static int teardown(void **state)
@@ -70,6 +75,8 @@ static void check_identity(const good_fuse_stats_t *s)
                                      s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_deleted + s->drop_3d_output);
     assert_int_equal(s->n_in_2d, s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity + s->drop_2d_camera +
                                      s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d);
+    assert_int_equal(s->n_unmatched_2d, s->n_added + s->add_off + s->add_ineligible + s->add_explained +
+                                            s->add_horizon + s->add_no_points + s->add_duplicate + s->add_capacity);
 }
 
 static void test_pipeline_empty_frame_is_fine(void **state)
@@ -248,15 +255,36 @@ static void test_pipeline_bad_calibration_rejected(void **state)
     assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_CAPACITY);
 }
 
+/* a scan: ground at -1.73 m and returns from the near faces of the boxes */
+static size_t scan(float *pts, size_t cap, const good_box3d_t *b, size_t nb, good_rng_t *r)
+{
+    size_t n = 0, i;
+    while (n < cap / 2) {
+        pts[4 * n] = (float)good_rng_uniform(r, -50, 50);
+        pts[4 * n + 1] = (float)good_rng_uniform(r, -50, 50);
+        pts[4 * n + 2] = -1.73f + (float)good_rng_uniform(r, -0.02, 0.02);
+        pts[4 * n + 3] = 0.0f;
+        n++;
+    }
+    for (i = 0; n < cap && nb > 0; n++, i = (i + 1) % nb) {
+        pts[4 * n] = b[i].center[0] - 0.4f * b[i].size_m[0] + (float)good_rng_uniform(r, -0.1, 0.1);
+        pts[4 * n + 1] = b[i].center[1] + (float)good_rng_uniform(r, -0.5, 0.5) * b[i].size_m[1];
+        pts[4 * n + 2] = b[i].center[2] + (float)good_rng_uniform(r, -0.3, 0.5) * b[i].size_m[2];
+        pts[4 * n + 3] = 0.0f;
+    }
+    return n;
+}
+
 static void test_pipeline_zero_heap_per_frame(void **state)
 {
+    static float pts[4 * 30000];
     static good_box3d_t b3[40];
     static good_box2d_t b2[40];
     static good_object_t out[GOOD_MAX_OBJECTS];
     good_rng_t r = {5u};
     good_heap_counts_t c;
     good_fuse_stats_t s;
-    unsigned long matched = 0;
+    unsigned long matched = 0, added = 0;
     int f, i;
     (void)state;
     good_heap_guard_begin();
@@ -281,18 +309,58 @@ static void test_pipeline_zero_heap_per_frame(void **state)
             }
         }
         fr.boxes3d = b3;
-        fr.n_boxes3d = 40;
+        fr.n_boxes3d = 30; /* the last 10 boxes are seen by the camera and the LiDAR points only */
+        fr.points = pts;
+        fr.n_points = scan(pts, 30000, b3, 40, &r);
         fr.cam[0].boxes = b2;
         fr.cam[0].n_boxes = n2;
         fr.cam[0].present = true;
         fr.cam[1].present = true;
         (void)good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s);
         matched += s.n_matched;
+        added += s.n_added;
+        check_identity(&s);
     }
     c = good_heap_guard_end();
-    print_message("200 frames of 40 boxes: %lu matched, %zu heap calls\n", matched, good_heap_calls(&c));
+    print_message("200 frames of 30 boxes + 30k points: %lu matched, %lu added, %zu heap calls\n", matched, added,
+                  good_heap_calls(&c));
     assert_int_equal(good_heap_calls(&c), 0);
     assert_true(matched > 500u);
+    assert_true(added > 50u);
+}
+
+/* Point clouds: empty, over max_points (subsampled evenly, counted, noted), all NaN */
+static void test_pipeline_point_clouds(void **state)
+{
+    static float pts[4 * 200000];
+    static good_object_t out[GOOD_MAX_OBJECTS];
+    good_box3d_t b3[1] = {car(20.0f, 0.0f, 5.0f)};
+    good_frame_t fr;
+    good_fuse_stats_t s;
+    good_rng_t r = {77u};
+    size_t n, i;
+    (void)state;
+    memset(&fr, 0, sizeof fr);
+    fr.boxes3d = b3;
+    fr.n_boxes3d = 1;
+    fr.cam[0].present = true;
+    fr.points = pts;
+    fr.n_points = 0; /* empty scan: the plane, nothing added */
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s), GOOD_OK);
+    assert_int_equal(s.n_points_in, 0);
+    fr.n_points = scan(pts, 200000, b3, 1, &r); /* over max_points = 150000: every 2nd point */
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s), GOOD_NOTE_TRUNCATED);
+    assert_int_equal(s.n_points_in, 200000);
+    assert_int_equal(s.points_subsampled, 100000);
+    check_identity(&s);
+    for (i = 0; i < 4 * 200000; i++) {
+        pts[i] = NAN;
+    }
+    fr.n_points = 150000; /* every point NaN: all rejected, nothing crashes */
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s), GOOD_OK);
+    assert_int_equal(s.points_rejected, 150000);
+    assert_int_equal(n, 1);
+    check_identity(&s);
 }
 
 /* Random garbage: every field drawn from normal values, extremes, NaN and Inf;
@@ -316,6 +384,7 @@ static void test_pipeline_random_garbage_accounted(void **state)
     static good_box3d_t b3[2 * GOOD_MAX_BOXES_3D];
     static good_box2d_t b2[2][2 * GOOD_MAX_BOXES_2D];
     static good_object_t out[GOOD_MAX_OBJECTS];
+    static float pts[4 * 4000];
     good_rng_t r = {2024u};
     int t;
     (void)state;
@@ -353,6 +422,13 @@ static void test_pipeline_random_garbage_accounted(void **state)
         }
         fr.boxes3d = b3;
         fr.n_boxes3d = n3;
+        if (good_rng_uniform(&r, 0, 1) < 0.15) { /* points: normal, NaN, Inf, huge; or none */
+            fr.n_points = (size_t)good_rng_uniform(&r, 0, 4000);
+            for (i = 0; i < 4 * fr.n_points; i++) {
+                pts[i] = wild(&r, -60, 60);
+            }
+            fr.points = pts;
+        }
         assert_true(good_fuser_step(&g_fuser, &fr, out, GOOD_MAX_OBJECTS, &n, &s) >= 0);
         check_identity(&s);
         for (i = 0; i < n; i++) {
@@ -361,7 +437,11 @@ static void test_pipeline_random_garbage_accounted(void **state)
             assert_true(o->size_m[0] > 0.0f && o->size_m[1] > 0.0f && o->size_m[2] > 0.0f);
             assert_true(o->yaw >= -GOOD_PI_F && o->yaw < GOOD_PI_F);
             assert_true(o->score >= 0.0f && o->score <= 1.0f);
-            assert_true(out[i].idx_3d >= 0 && (size_t)out[i].idx_3d < n3);
+            if (out[i].provenance == GOOD_PROV_ADDED) {
+                assert_true(out[i].idx_3d == -1 && out[i].idx_2d >= 0 && out[i].camera >= 0);
+            } else {
+                assert_true(out[i].idx_3d >= 0 && (size_t)out[i].idx_3d < n3);
+            }
         }
     }
 }
@@ -375,6 +455,7 @@ int main(void)
         cmocka_unit_test(test_pipeline_bad_input_is_counted),
         cmocka_unit_test(test_pipeline_bad_calibration_rejected),
         cmocka_unit_test(test_pipeline_zero_heap_per_frame),
+        cmocka_unit_test(test_pipeline_point_clouds),
         cmocka_unit_test(test_pipeline_random_garbage_accounted),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

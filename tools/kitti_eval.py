@@ -592,8 +592,10 @@ def evaluate_boxes(gt, det, seqmap, classes=CLASSES, per_seq=False, protocol=Non
 
 
 def evaluate(root, results_dir=None, seqs=None, classes=CLASSES, per_seq=False, protocol=None,
-             det_pointrcnn=None, warn=print):
+             det_pointrcnn=None, warn=print, frames=None):
     seqmap = read_seqmap(root, seqs)
+    if frames is not None:  # (first, last_exclusive): only these frames of each sequence
+        seqmap = [(s, max(a, frames[0]), min(b, frames[1])) for s, a, b in seqmap]
     gt = load_groundtruth(root, seqmap)
     if det_pointrcnn is not None:
         det = load_pointrcnn(det_pointrcnn, seqmap, warn)
@@ -677,6 +679,7 @@ def main(argv=None):
     ap.add_argument("--dontcare-thresh", type=float, default=None,
                     help="intersection over the detection's 2D area above which it is in DontCare "
                          "(default: the class IoU threshold, as the official code)")
+    ap.add_argument("--frames", metavar="A:B", help="only frames A..B-1 of each sequence")
     a = ap.parse_args(argv)
     classes = [c.strip() for c in a.classes.split(",") if c.strip()]
     for c in classes:
@@ -687,8 +690,9 @@ def main(argv=None):
     protocol = Protocol(trunc_map=parse_trunc_map(a.trunc_map), dontcare=a.dontcare,
                         dontcare_thresh=a.dontcare_thresh)
     t0 = time.time()
+    frames = tuple(int(x) for x in a.frames.split(":")) if a.frames else None
     res = evaluate(a.root, a.results, seqs, classes, a.per_seq, protocol, a.det_pointrcnn,
-                   warn=lambda m: print(m, file=sys.stderr))
+                   warn=lambda m: print(m, file=sys.stderr), frames=frames)
     res["source"] = {"results": a.results, "det_pointrcnn": a.det_pointrcnn}
     res["seconds"] = time.time() - t0
     print(markdown(res, classes))

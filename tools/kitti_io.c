@@ -417,3 +417,33 @@ void kitti_seq_free(kitti_seq_t *s)
     free(s->off2);
     memset(s, 0, sizeof *s);
 }
+
+long kitti_read_scan(const char *path, float **buf, size_t *cap)
+{
+    FILE *f = fopen(path, "rb");
+    long bytes;
+    size_t n;
+    if (f == NULL) {
+        return -1;
+    }
+    if (fseek(f, 0, SEEK_END) != 0 || (bytes = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
+        fclose(f);
+        return -1;
+    }
+    n = (size_t)bytes / (4u * sizeof(float));
+    if (n * 4u > *cap) {
+        float *nb = (float *)realloc(*buf, (n * 4u + 4u) * sizeof(float));
+        if (nb == NULL) {
+            fclose(f);
+            return -1;
+        }
+        *buf = nb;
+        *cap = n * 4u + 4u;
+    }
+    if (n > 0u && fread(*buf, 4u * sizeof(float), n, f) != n) {
+        fclose(f);
+        return -1;
+    }
+    fclose(f);
+    return (long)n;
+}

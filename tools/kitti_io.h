@@ -61,6 +61,12 @@ void kitti_camera(const kitti_calib_t *c, float width_px, float height_px, uint3
 int kitti_class_id(const char *name);
 const char *kitti_class_name(int class_id);
 
+/* A Velodyne scan (float32 N x 4: x y z reflectance), read into a buffer of
+ * *cap floats that grows as needed (realloc; free it once). Returns the
+ * number of points, 0 for an empty scan, -1 when the file is missing or
+ * unreadable (no message: a sequence may have scans for some frames only). */
+long kitti_read_scan(const char *path, float **buf, size_t *cap);
+
 /* Reads the width and height of a PNG (0 on success). */
 int kitti_png_size(const char *path, int *w, int *h);
 

@@ -9,7 +9,7 @@ FUSED.txt / BASE.txt are good-kitti result files (KITTI tracking format, camera 
 FUSED.obj is good-kitti's --objects file (provenance per result line). Draws, on the camera image
 (blank if the sequence has no images here) and in bird's-eye view (LiDAR frame, x forward, y left, with
 the scan where one exists): the ground truth (green), the baseline (grey, dashed), the fused objects
-coloured by provenance (refined: blue, kept: orange), and the RRC 2D boxes (magenta).
+coloured by provenance (refined: blue, kept: orange, added: purple), and the RRC 2D boxes (magenta).
 """
 import argparse
 import os
@@ -139,7 +139,7 @@ def main():
     ax_img.set_ylim(H, 0)
     ax_img.axis("off")
     ax_img.set_title(f"KITTI tracking {a.seq} frame {a.frame}: ground truth (green), baseline (grey dashed), "
-                     f"fused refined (blue) / kept (orange), RRC 2D (magenta)", fontsize=10)
+                     f"fused refined (blue) / kept (orange) / added (purple), RRC 2D (magenta)", fontsize=10)
 
     scan = os.path.join(tr, "velodyne", a.seq, f"{a.frame:06d}.bin")
     if os.path.exists(scan):

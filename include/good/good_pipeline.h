@@ -14,7 +14,15 @@
  *             + drop_3d_output
  *   n_in_2d = drop_2d_invalid + drop_2d_class + drop_2d_capacity + drop_2d_camera
  *             + drop_2d_outside + n_matched_2d + n_unmatched_2d
+ *   n_unmatched_2d = n_added + add_off + add_ineligible + add_explained + add_horizon
+ *             + add_no_points + add_duplicate + add_capacity
+ *
+ * With a workspace (good_fuser_set_workspace) and LiDAR points in the frame,
+ * the fuser builds the ground grid of the scan (refine's z_ground, the add
+ * stage's non-ground test) and adds cuboids for unmatched 2D boxes.
  */
+#include "good/good_add.h"
+#include "good/good_ground.h"
 #include "good/good_match.h"
 #include "good/good_refine.h"
 #include "good/good_types.h"
@@ -51,6 +59,14 @@ typedef struct good_fuser_config {
                                       own score (the baseline); default true */
     bool enable_refine;          /**< refine matched boxes; default true */
     bool enable_kod;             /**< delete weak unmatched 3D boxes; default true */
+    bool enable_add;             /**< add cuboids for unmatched 2D boxes (needs the workspace); default true */
+    bool enable_ground;          /**< build the ground grid from the frame's points (needs the workspace);
+                                      default true; off or without points: ground_plane */
+    good_ground_config_t ground; /**< ground grid */
+    bool refine_on_plane;        /**< frames without a grid: refine's ground term against ground_plane
+                                      (true) or no ground term (false, default: measured better) */
+    good_add_config_t add;       /**< add stage */
+    uint32_t max_points;         /**< points used per frame; more are subsampled evenly (counted); > 0 */
     float kod_threshold[GOOD_MAX_CLASSES]; /**< delete an unmatched box below this normalised score */
     float kod_min_height_px;     /**< ... only where its projected height is at least this (px): smaller
                                       boxes are ones the 2D detector could miss; >= 0 */
@@ -105,10 +121,22 @@ typedef struct good_fuse_stats {
     uint32_t n_matched_unrefined; /**< matched, refine failed: the detection is output */
     uint32_t n_refine_skipped; /**< matched, over max_refine: the detection is output */
     uint32_t n_kept, n_deleted;
+    uint32_t n_added;          /**< cuboids added for unmatched 2D boxes */
+    uint32_t add_off;          /**< unmatched, add off or no workspace */
+    uint32_t add_ineligible;   /**< unmatched, below min_score_2d / min_height_px or no size prior */
+    uint32_t add_explained;    /**< unmatched, but a fused box's projection covers it (explained_iou) */
+    uint32_t add_horizon;      /**< its bottom ray does not meet the ground */
+    uint32_t add_no_points;    /**< too few non-ground points in its frustum */
+    uint32_t add_duplicate;    /**< its cuboid overlaps a fused or added box (libccd) */
+    uint32_t add_capacity;     /**< over GOOD_ADD_MAX_CANDIDATES per camera, or no room in the output */
+    uint32_t n_points_in;      /**< points in the frame */
+    uint32_t points_subsampled; /**< skipped by the max_points subsampling */
+    uint32_t points_rejected;  /**< NaN / Inf points */
+    uint32_t points_decimated; /**< frustum points over the add stage's max_points (thinned evenly) */
     uint32_t n_cameras_missing;
     uint32_t n_out;
     uint32_t refine_evals;     /**< objective evaluations in this frame */
-    int64_t t_match_us, t_refine_us, t_total_us; /**< with a clock; else 0 */
+    int64_t t_ground_us, t_match_us, t_refine_us, t_add_us, t_total_us; /**< with a clock; else 0 */
 } good_fuse_stats_t;
 
 /** The fuser: calibration, stage states and per-frame scratch (transparent for static placement). */
@@ -121,8 +149,13 @@ typedef struct good_fuser {
     good_refine_state_t refine;
     good_box3d_t b3[GOOD_MAX_BOXES_3D];   /**< validated 3D boxes, normalised scores */
     int16_t b3_idx[GOOD_MAX_BOXES_3D];    /**< their input indices */
-    good_box2d_t b2[GOOD_MAX_BOXES_2D];   /**< one camera's validated 2D boxes */
-    int16_t b2_idx[GOOD_MAX_BOXES_2D];
+    good_box2d_t b2[GOOD_MAX_CAMERAS][GOOD_MAX_BOXES_2D]; /**< validated 2D boxes, normalised scores */
+    int16_t b2_idx[GOOD_MAX_CAMERAS][GOOD_MAX_BOXES_2D];  /**< their input indices */
+    good_ground_state_t ground;            /**< ground grid (cells in the workspace) */
+    good_add_state_t add;                  /**< add stage (point buffers in the workspace) */
+    good_box2d_t add_box[GOOD_ADD_MAX_CANDIDATES];
+    int16_t add_pos[GOOD_ADD_MAX_CANDIDATES];
+    bool have_ws;                          /**< good_fuser_set_workspace succeeded */
     good_match_cand_t cand[GOOD_MAX_BOXES_3D];
     good_match_pair_t pairs[GOOD_MAX_BOXES_3D];
     good_box2d_t best_box2d[GOOD_MAX_BOXES_3D]; /**< per 3D box: its best 2D box over the cameras */
@@ -140,12 +173,22 @@ void good_fuser_config_default(good_fuser_config_t *cfg);
 /** @brief Check config and calibration; set up the stages. The config is kept by pointer. */
 good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib);
 
+/** @brief Workspace bytes for the ground grid and the add stage's point buffers (0: bad config). */
+size_t good_fuser_workspace_bytes(const good_fuser_config_t *cfg);
+
+/**
+ * @brief Give the fuser its workspace (after init; float-aligned, at least
+ *        good_fuser_workspace_bytes). Without one, the ground is the plane and
+ *        nothing is added.
+ */
+good_status_t good_fuser_set_workspace(good_fuser_t *f, void *ws, size_t bytes);
+
 /** @brief Release the stages (no heap is involved; this just invalidates the state). */
 void good_fuser_deinit(good_fuser_t *f);
 
 /**
  * @brief Fuse one frame.
- * @param[out] out,out_cap,n_out  fused objects (refined first, then kept), LiDAR frame
+ * @param[out] out,out_cap,n_out  fused objects (refined first, then kept, then added), LiDAR frame
  * @param[out] stats              counters of this frame (may be NULL)
  * @return GOOD_OK; GOOD_NOTE_TRUNCATED when something was over capacity (counted);
  *         GOOD_ERR_INVAL for NULL / not initialised.

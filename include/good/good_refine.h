@@ -59,7 +59,7 @@ typedef struct good_refine_problem {
     good_box2d_t box2d;    /**< the matched 2D box */
     const float *M_img_lidar; /**< 3x4 projection of the camera, pixels from the LiDAR frame */
     float width_px, height_px; /**< image size */
-    float z_ground;        /**< ground height under the box (m, LiDAR frame) */
+    float z_ground;        /**< ground height under the box (m, LiDAR frame); NaN: unknown, no ground term */
 } good_refine_problem_t;
 
 /** What a refinement did. */

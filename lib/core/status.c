@@ -7,6 +7,7 @@ const char *good_status_str(good_status_t s)
     case GOOD_OK: return "GOOD_OK";
     case GOOD_NOTE_TRUNCATED: return "GOOD_NOTE_TRUNCATED";
     case GOOD_NOTE_MAXEVAL: return "GOOD_NOTE_MAXEVAL";
+    case GOOD_NOTE_REJECTED: return "GOOD_NOTE_REJECTED";
     case GOOD_ERR_INVAL: return "GOOD_ERR_INVAL";
     case GOOD_ERR_RANGE: return "GOOD_ERR_RANGE";
     case GOOD_ERR_CAPACITY: return "GOOD_ERR_CAPACITY";

@@ -143,17 +143,21 @@ good_status_t good_ground_step(good_ground_state_t *st, const float *pts, size_t
         const float lim = c->step_tol_m + c->max_slope * (float)rad * c->cell_m;
         const int nx = (int)st->nx, ny = (int)st->ny;
         int x, y, d;
-        for (y = 0; y < ny; y++) {
+        for (y = 0; y < ny; y++) { /* shifted whole-row minima: contiguous, vectorisable */
             const float *row = st->z + (size_t)y * (size_t)nx;
             float *out = st->lo1 + (size_t)y * (size_t)nx;
             for (x = 0; x < nx; x++) {
-                const int lo_x = x - rad < 0 ? 0 : x - rad, hi_x = x + rad >= nx ? nx - 1 : x + rad;
-                float m = INFINITY;
-                for (d = lo_x; d <= hi_x; d++) {
-                    const float v = row[d];
-                    m = v < m ? v : m; /* NaN compares false: skipped */
+                out[x] = row[x] < INFINITY ? row[x] : INFINITY; /* NaN (no ground) -> +inf */
+            }
+            for (d = 1; d <= rad && d < nx; d++) {
+                for (x = 0; x + d < nx; x++) { /* right neighbour d away */
+                    const float v = row[x + d];
+                    out[x] = v < out[x] ? v : out[x]; /* NaN compares false: skipped */
                 }
-                out[x] = m;
+                for (x = d; x < nx; x++) { /* left neighbour */
+                    const float v = row[x - d];
+                    out[x] = v < out[x] ? v : out[x];
+                }
             }
         }
         for (y = 0; y < ny; y++) {

@@ -16,14 +16,20 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     memset(cfg, 0, sizeof *cfg);
     good_match_config_default(&cfg->match);
     good_refine_config_default(&cfg->refine);
-    /* Without the ground grid the ground is a flat plane, and the paper's
-     * ground residual against it cost 3D AP on the KITTI dev sequences
-     * (Car moderate 89.2 -> 80.2, docs/EVALUATION.md): off by default here;
-     * the paper's weight is refine.w_ground = 2.0. */
-    cfg->refine.w_ground = 0.0f;
+    /* refine keeps the paper's ground weight (2.0) against the ground grid;
+     * against the flat plane (frames without points) the same term cost 3D
+     * AP on the KITTI dev sequences (Car moderate 89.2 -> 80.2, and 88.5 ->
+     * 72.6 on 0001 frames 0-30, docs/EVALUATION.md), so by default a frame
+     * without a grid has no ground term (refine_on_plane). */
+    cfg->refine_on_plane = false;
     cfg->enable_match = true;
     cfg->enable_refine = true;
     cfg->enable_kod = true;
+    cfg->enable_add = true;
+    cfg->enable_ground = true;
+    good_ground_config_default(&cfg->ground);
+    good_add_config_default(&cfg->add);
+    cfg->max_points = 150000u; /* a 64-beam scan is about 120k */
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
         cfg->kod_threshold[c] = 0.0f;
     }
@@ -124,7 +130,8 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
         !(cfg->score_boost >= 0.0f && cfg->score_boost <= 1.0f) || !(cfg->w_near_m > 0.0f) ||
         !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
         !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2]) || !(cfg->kod_min_height_px >= 0.0f) ||
-        !isfinite(cfg->kod_min_height_px) || !(cfg->kod_max_occlusion >= 0.0f && cfg->kod_max_occlusion <= 1.0f)) {
+        !isfinite(cfg->kod_min_height_px) || !(cfg->kod_max_occlusion >= 0.0f && cfg->kod_max_occlusion <= 1.0f) ||
+        cfg->max_points == 0u) {
         return GOOD_ERR_INVAL;
     }
     for (k = 0; k < GOOD_MAX_CLASSES; k++) {
@@ -148,6 +155,46 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
         good_camera_matrix(&calib->cam[c], f->M[c]);
     }
     f->cfg = cfg;
+    return GOOD_OK;
+}
+
+/* the ground cells first, then the add buffers, each float-aligned */
+static size_t ground_bytes(const good_fuser_config_t *cfg)
+{
+    const size_t b = good_ground_workspace_bytes(&cfg->ground);
+    return (b + 15u) & ~(size_t)15u;
+}
+
+size_t good_fuser_workspace_bytes(const good_fuser_config_t *cfg)
+{
+    size_t g;
+    if (cfg == NULL || (g = ground_bytes(cfg)) == 0u) {
+        return 0;
+    }
+    return g + GOOD_ADD_WORKSPACE_BYTES(cfg->add.max_points);
+}
+
+good_status_t good_fuser_set_workspace(good_fuser_t *f, void *ws, size_t bytes)
+{
+    good_status_t st;
+    size_t g, need;
+    GOOD_ASSERT_OR_RETURN(f != NULL && f->cfg != NULL, GOOD_ERR_INVAL);
+    f->have_ws = false;
+    need = good_fuser_workspace_bytes(f->cfg);
+    if (need == 0u) {
+        return GOOD_ERR_INVAL;
+    }
+    if (ws == NULL || bytes < need || ((uintptr_t)ws % 16u) != 0u) {
+        return GOOD_ERR_WORKSPACE;
+    }
+    g = ground_bytes(f->cfg);
+    if ((st = good_ground_init(&f->ground, &f->cfg->ground, ws, g)) < 0) {
+        return st;
+    }
+    if ((st = good_add_init(&f->add, &f->cfg->add, (unsigned char *)ws + g, bytes - g)) < 0) {
+        return st;
+    }
+    f->have_ws = true;
     return GOOD_OK;
 }
 
@@ -244,18 +291,18 @@ static size_t ingest_2d(good_fuser_t *f, uint8_t c, const good_frame_cam_t *fc, 
         }
         n_valid++;
         if (i <= 32767u) {
-            kept = keep_top(top_score, f->b2_idx, kept, cfg->max_boxes_2d, b->score, (int16_t)i);
+            kept = keep_top(top_score, f->b2_idx[c], kept, cfg->max_boxes_2d, b->score, (int16_t)i);
         }
     }
     s->drop_2d_capacity += (uint32_t)(n_valid - kept);
     for (i = 0; i < kept; i++) {
-        good_box2d_t b = fc->boxes[f->b2_idx[i]];
+        good_box2d_t b = fc->boxes[f->b2_idx[c][i]];
         b.u_min = fmaxf(b.u_min, 0.0f);
         b.v_min = fmaxf(b.v_min, 0.0f);
         b.u_max = fminf(b.u_max, cam->width_px);
         b.v_max = fminf(b.v_max, cam->height_px);
         b.score = good_score_normalise(&cfg->score2d, b.score);
-        f->b2[i] = b;
+        f->b2[c][i] = b;
     }
     return kept;
 }
@@ -368,12 +415,118 @@ static float fuse_score(const good_fuser_config_t *cfg, float s3, float s2)
     }
 }
 
+/* Is 2D box b covered by the projection of one of the objects so far? */
+static bool explained(const good_fuser_t *f, uint8_t c, const good_box2d_t *b, const good_object_t *out, size_t k)
+{
+    const good_camera_t *cam = &f->calib.cam[c];
+    size_t i;
+    for (i = 0; i < k; i++) {
+        good_box2d_t r;
+        uint32_t fl = 0;
+        float iou = 0.0f;
+        if (good_project_box3d(f->M[c], f->cfg->w_near_m, &out[i].box, cam->width_px, cam->height_px, &r, &fl) ==
+                GOOD_OK &&
+            (fl & GOOD_PROJ_IN_IMAGE) != 0u && good_iou_2d(&r, b, &iou) == GOOD_OK &&
+            iou >= f->cfg->add.explained_iou) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* Unmatched 2D boxes -> added cuboids, appended after out[0..k). Returns the new k. */
+static size_t add_stage(good_fuser_t *f, const good_frame_t *in, const good_ground_state_t *ground, size_t n_pts,
+                        size_t pt_stride, good_object_t *out, size_t out_cap, size_t k, good_fuse_stats_t *s)
+{
+    const good_fuser_config_t *cfg = f->cfg;
+    const good_add_config_t *ac = &cfg->add;
+    uint8_t c;
+    for (c = 0; c < f->calib.n_cameras; c++) {
+        const good_camera_t *cam = &f->calib.cam[c];
+        good_add_camera_t acam;
+        size_t j, n_cand = 0;
+        if (!cfg->enable_add || !f->have_ws) {
+            for (j = 0; j < f->n2d_valid[c]; j++) {
+                s->add_off += f->used2d[c][j] ? 0u : 1u;
+            }
+            continue;
+        }
+        for (j = 0; j < f->n2d_valid[c]; j++) {
+            const good_box2d_t *b = &f->b2[c][j];
+            if (f->used2d[c][j]) {
+                continue;
+            }
+            if (!(ac->size_prior[b->class_id][0] > 0.0f) || b->score < ac->min_score_2d[b->class_id] ||
+                b->v_max - b->v_min < ac->min_height_px) {
+                s->add_ineligible++;
+            } else if (explained(f, c, b, out, k)) {
+                s->add_explained++;
+            } else if (n_cand >= GOOD_ADD_MAX_CANDIDATES) {
+                s->add_capacity++;
+            } else {
+                f->add_box[n_cand] = *b;
+                f->add_pos[n_cand] = (int16_t)j;
+                n_cand++;
+            }
+        }
+        if (n_cand == 0u) {
+            continue;
+        }
+        acam.M = f->M[c];
+        acam.width_px = cam->width_px;
+        acam.height_px = cam->height_px;
+        acam.w_near_m = cfg->w_near_m;
+        (void)good_add_collect(&f->add, &acam, f->add_box, n_cand, in->points, n_pts, pt_stride, ground,
+                               cfg->ground_plane);
+        s->points_decimated += f->add.n_decimated;
+        for (j = 0; j < n_cand; j++) {
+            good_box3d_t box;
+            good_add_info_t info;
+            good_object_t *o;
+            size_t i;
+            bool dup = false;
+            (void)good_add_build(&f->add, j, &acam, ground, cfg->ground_plane, &box, &info);
+            if (info.outcome == GOOD_ADD_HORIZON) {
+                s->add_horizon++;
+                continue;
+            }
+            if (info.outcome != GOOD_ADD_OK) {
+                s->add_no_points++; /* GOOD_ADD_NO_POINTS (GOOD_ADD_INVALID cannot pass the checks above) */
+                continue;
+            }
+            for (i = 0; i < k && !dup; i++) {
+                dup = good_add_overlap(&box, &out[i].box, ac->dup_shrink, ac->ccd_max_iterations);
+            }
+            if (dup) {
+                s->add_duplicate++;
+                continue;
+            }
+            if (k >= out_cap) {
+                s->add_capacity++;
+                continue;
+            }
+            o = &out[k++];
+            memset(o, 0, sizeof *o);
+            o->box = box;
+            o->score_2d = f->add_box[j].score;
+            o->box.score = ac->score_scale * o->score_2d * (info.n_points < ac->min_points ? 0.5f : 1.0f);
+            o->provenance = GOOD_PROV_ADDED;
+            o->camera = (int8_t)c;
+            o->idx_3d = -1;
+            o->idx_2d = f->b2_idx[c][f->add_pos[j]];
+            s->n_added++;
+        }
+    }
+    return k;
+}
+
 good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_object_t *out, size_t out_cap,
                               size_t *n_out, good_fuse_stats_t *stats)
 {
     good_fuse_stats_t s;
     const good_fuser_config_t *cfg;
-    size_t n3, i, k = 0;
+    size_t n3, i, k = 0, n_pts = 0, pt_stride;
+    const good_ground_state_t *ground;
     uint8_t c;
     int64_t t0, t1, t_start;
     bool truncated;
@@ -386,6 +539,24 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
     memset(&s, 0, sizeof s);
     t_start = t0 = now(cfg);
     s.n_in_3d = (uint32_t)in->n_boxes3d;
+    s.n_points_in = (uint32_t)(in->n_points > UINT32_MAX ? UINT32_MAX : in->n_points);
+    ground = NULL;
+    pt_stride = 4u;
+    if (in->points != NULL && in->n_points > 0u) {
+        /* more points than max_points: every k-th point (k = ceil(n / max)) */
+        const size_t kk = (in->n_points + cfg->max_points - 1u) / cfg->max_points;
+        pt_stride = 4u * kk;
+        n_pts = (in->n_points + kk - 1u) / kk;
+        s.points_subsampled = (uint32_t)(in->n_points - n_pts);
+    }
+    if (f->have_ws && cfg->enable_ground && n_pts > 0u &&
+        good_ground_step(&f->ground, in->points, n_pts, pt_stride) >= 0) {
+        ground = &f->ground;
+        s.points_rejected = f->ground.n_points_rejected;
+    }
+    t1 = now(cfg);
+    s.t_ground_us = t1 - t0;
+    t0 = t1;
     n3 = ingest_3d(f, in, &s);
 
     /* match per camera; a 3D box keeps its most confident camera */
@@ -411,15 +582,15 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         n2 = ingest_2d(f, c, fc, &s);
         f->n2d_valid[c] = (uint16_t)n2;
         m = cfg->enable_match ? candidates(f, c, n3) : 0u;
-        (void)good_match_step(&f->match, f->cand, m, f->b2, n2, f->pairs, GOOD_MAX_BOXES_3D, &np);
+        (void)good_match_step(&f->match, f->cand, m, f->b2[c], n2, f->pairs, GOOD_MAX_BOXES_3D, &np);
         for (p = 0; p < np; p++) {
             const size_t i3 = f->cand[f->pairs[p].cand].idx;
             if (f->pairs[p].conf > f->best_conf[i3]) {
                 f->best_conf[i3] = f->pairs[p].conf;
                 f->best_cam[i3] = (int8_t)c;
-                f->best_idx2d[i3] = f->b2_idx[f->pairs[p].box2d];
+                f->best_idx2d[i3] = f->b2_idx[c][f->pairs[p].box2d];
                 f->best_pos2d[i3] = (int16_t)f->pairs[p].box2d;
-                f->best_box2d[i3] = f->b2[f->pairs[p].box2d];
+                f->best_box2d[i3] = f->b2[c][f->pairs[p].box2d];
             }
         }
     }
@@ -460,8 +631,10 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
             pr.M_img_lidar = f->M[o->camera];
             pr.width_px = cam->width_px;
             pr.height_px = cam->height_px;
-            pr.z_ground = cfg->ground_plane[0] + cfg->ground_plane[1] * pr.det.center[0] +
-                          cfg->ground_plane[2] * pr.det.center[1];
+            pr.z_ground = ground != NULL ? good_ground_z(ground, pr.det.center[0], pr.det.center[1])
+                          : cfg->refine_on_plane ? cfg->ground_plane[0] + cfg->ground_plane[1] * pr.det.center[0] +
+                                                       cfg->ground_plane[2] * pr.det.center[1]
+                                                 : NAN;
             rs = good_refine_step(&f->refine, &pr, &rr);
             s.refine_evals += rr.n_evals;
             if (rs >= 0) {
@@ -506,8 +679,6 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         o->idx_3d = f->b3_idx[i];
         o->idx_2d = -1;
     }
-    *n_out = k;
-    s.n_out = (uint32_t)k;
     /* 2D accounting: a 2D box is matched when some 3D box kept it as its best
      * (one-sided matching may give one 2D box to several 3D boxes) */
     for (i = 0; i < n3; i++) {
@@ -524,8 +695,14 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         s.n_matched_2d += used;
         s.n_unmatched_2d += (uint32_t)f->n2d_valid[c] - used;
     }
+    t1 = now(cfg);
+    k = add_stage(f, in, ground, n_pts, pt_stride, out, out_cap, k, &s);
+    s.t_add_us = now(cfg) - t1;
+    *n_out = k;
+    s.n_out = (uint32_t)k;
     s.t_total_us = now(cfg) - t_start;
-    truncated = s.drop_3d_capacity > 0u || s.drop_2d_capacity > 0u || s.drop_3d_output > 0u;
+    truncated = s.drop_3d_capacity > 0u || s.drop_2d_capacity > 0u || s.drop_3d_output > 0u ||
+                s.add_capacity > 0u || s.points_subsampled > 0u;
     if (stats != NULL) {
         *stats = s;
     }

@@ -103,7 +103,7 @@ float good_refine_cost(const good_refine_config_t *cfg, const good_refine_proble
         cfg->mu_lw[x->class_id] > 0.0f) {
         cost += cfg->w_ratio * fabsf(x->size_m[0] / x->size_m[1] - cfg->mu_lw[x->class_id]);
     }
-    if (cfg->w_ground > 0.0f) {
+    if (cfg->w_ground > 0.0f && !isnan(p->z_ground)) { /* NaN: no ground known, no ground term */
         cost += cfg->w_ground * fabsf(x->center[2] - 0.5f * x->size_m[2] - p->z_ground);
     }
     return cost;
@@ -195,7 +195,7 @@ good_status_t good_refine_step(good_refine_state_t *st, const good_refine_proble
     GOOD_ASSERT_OR_RETURN(st != NULL && st->opt != NULL && prob != NULL && prob->M_img_lidar != NULL,
                           GOOD_ERR_INVAL);
     res->box = prob->det;
-    if (!good_box3d_valid(&prob->det) || !good_box2d_valid(&prob->box2d) || !isfinite(prob->z_ground) ||
+    if (!good_box3d_valid(&prob->det) || !good_box2d_valid(&prob->box2d) || isinf(prob->z_ground) ||
         !(prob->width_px > 0.0f) || !(prob->height_px > 0.0f)) {
         return GOOD_ERR_RANGE;
     }

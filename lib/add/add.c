@@ -1,0 +1,442 @@
+/* SPDX-License-Identifier: MIT */
+/* Add: cuboid from one 2D box, yaw fit, Algorithm 1 depth sweep, libccd (GJK) overlap. */
+#include <math.h>
+#include <string.h>
+
+#include <ccd/ccd.h>
+
+#include "good/good_add.h"
+#include "good/good_geometry.h"
+#include "good_core_internal.h"
+
+void good_add_config_default(good_add_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return;
+    }
+    memset(cfg, 0, sizeof *cfg);
+    /* KITTI training-set mean sizes (l, w, h) */
+    cfg->size_prior[GOOD_CLASS_CAR][0] = 3.88f;
+    cfg->size_prior[GOOD_CLASS_CAR][1] = 1.63f;
+    cfg->size_prior[GOOD_CLASS_CAR][2] = 1.53f;
+    cfg->size_prior[GOOD_CLASS_PEDESTRIAN][0] = 0.84f;
+    cfg->size_prior[GOOD_CLASS_PEDESTRIAN][1] = 0.66f;
+    cfg->size_prior[GOOD_CLASS_PEDESTRIAN][2] = 1.76f;
+    cfg->size_prior[GOOD_CLASS_CYCLIST][0] = 1.76f;
+    cfg->size_prior[GOOD_CLASS_CYCLIST][1] = 0.60f;
+    cfg->size_prior[GOOD_CLASS_CYCLIST][2] = 1.74f;
+    cfg->min_score_2d[GOOD_CLASS_CAR] = 0.5f;
+    cfg->min_score_2d[GOOD_CLASS_PEDESTRIAN] = 0.5f;
+    cfg->min_score_2d[GOOD_CLASS_CYCLIST] = 0.5f;
+    cfg->min_height_px = 0.0f;
+    cfg->explained_iou = 0.5f;
+    cfg->nonground_m = 0.2f;
+    cfg->step_m = 0.2f;
+    cfg->ground_radius_m = 1.0f;
+    cfg->max_range_m = 80.0f;
+    cfg->dup_shrink = 0.9f;
+    cfg->score_scale = 0.5f;
+    cfg->max_points = 512;
+    cfg->min_points = 3;
+    cfg->n_yaw = 12;
+    cfg->n_steps = 20;
+    cfg->mode = GOOD_ADD_PAPER;
+    cfg->camera_only = false;
+    cfg->ccd_max_iterations = 100;
+}
+
+good_status_t good_add_init(good_add_state_t *st, const good_add_config_t *cfg, void *ws, size_t ws_bytes)
+{
+    int c;
+    GOOD_ASSERT_OR_RETURN(st != NULL && cfg != NULL, GOOD_ERR_INVAL);
+    memset(st, 0, sizeof *st);
+    if (!(cfg->explained_iou > 0.0f && cfg->explained_iou <= 1.0f) || !(cfg->nonground_m > 0.0f) ||
+        !(cfg->step_m > 0.0f) || !(cfg->ground_radius_m >= 0.0f) || !(cfg->max_range_m > 0.0f) ||
+        !(cfg->dup_shrink > 0.0f && cfg->dup_shrink <= 1.0f) || !(cfg->score_scale >= 0.0f && cfg->score_scale <= 1.0f) ||
+        !(cfg->min_height_px >= 0.0f) || !isfinite(cfg->step_m) || !isfinite(cfg->max_range_m) ||
+        !isfinite(cfg->ground_radius_m) || !isfinite(cfg->nonground_m) || !isfinite(cfg->min_height_px) ||
+        cfg->max_points < 8u || cfg->max_points > 8192u || cfg->n_yaw < 1u || cfg->n_yaw > 64u ||
+        cfg->n_steps < 1u || cfg->n_steps > 200u || cfg->mode > GOOD_ADD_BOTH_WAYS || cfg->ccd_max_iterations < 1u) {
+        return GOOD_ERR_INVAL;
+    }
+    for (c = 0; c < GOOD_MAX_CLASSES; c++) {
+        const float *s = cfg->size_prior[c];
+        if (!isfinite(cfg->min_score_2d[c]) || !(s[0] >= 0.0f) || !isfinite(s[0]) ||
+            (s[0] > 0.0f && !(s[1] > 0.0f && s[2] > 0.0f && isfinite(s[1]) && isfinite(s[2])))) {
+            return GOOD_ERR_INVAL;
+        }
+    }
+    if (ws == NULL || ws_bytes < GOOD_ADD_WORKSPACE_BYTES(cfg->max_points) ||
+        ((uintptr_t)ws % sizeof(float)) != 0u) {
+        return GOOD_ERR_WORKSPACE;
+    }
+    st->pts = (float *)ws;
+    st->cfg = cfg;
+    return GOOD_OK;
+}
+
+static float ground_z(const good_ground_state_t *g, const float plane[3], float x, float y)
+{
+    return g != NULL ? good_ground_z(g, x, y) : plane[0] + plane[1] * x + plane[2] * y;
+}
+
+static float ground_mean(const good_ground_state_t *g, const float plane[3], float x, float y, float r)
+{
+    return g != NULL ? good_ground_mean_z(g, x, y, r) : plane[0] + plane[1] * x + plane[2] * y;
+}
+
+good_status_t good_add_collect(good_add_state_t *st, const good_add_camera_t *cam, const good_box2d_t *boxes,
+                               size_t n_boxes, const float *points, size_t n_points, size_t stride,
+                               const good_ground_state_t *ground, const float plane[3])
+{
+    const good_add_config_t *cfg;
+    const float *M;
+    float u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
+    size_t i, j;
+    GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL && cam != NULL && cam->M != NULL && plane != NULL,
+                          GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN((boxes != NULL || n_boxes == 0u) && (points != NULL || n_points == 0u) && stride >= 3u,
+                          GOOD_ERR_INVAL);
+    if (n_boxes > GOOD_ADD_MAX_CANDIDATES) {
+        return GOOD_ERR_CAPACITY;
+    }
+    cfg = st->cfg;
+    M = cam->M;
+    st->n_cand = (uint8_t)n_boxes;
+    st->n_decimated = 0;
+    for (j = 0; j < n_boxes; j++) {
+        st->box[j] = boxes[j];
+        st->n_pts[j] = 0;
+        st->stride[j] = 1;
+        st->seen[j] = 0;
+        u_lo = boxes[j].u_min < u_lo ? boxes[j].u_min : u_lo;
+        u_hi = boxes[j].u_max > u_hi ? boxes[j].u_max : u_hi;
+        v_lo = boxes[j].v_min < v_lo ? boxes[j].v_min : v_lo;
+        v_hi = boxes[j].v_max > v_hi ? boxes[j].v_max : v_hi;
+    }
+    if (n_boxes == 0u) {
+        return GOOD_OK;
+    }
+    for (i = 0; i < n_points; i++) {
+        const float *p = points + i * stride;
+        const float w = M[8] * p[0] + M[9] * p[1] + M[10] * p[2] + M[11];
+        float u, v, hgt = NAN;
+        if (!(w > cam->w_near_m)) { /* behind the camera, or NaN */
+            continue;
+        }
+        u = (M[0] * p[0] + M[1] * p[1] + M[2] * p[2] + M[3]) / w;
+        if (!(u >= u_lo && u <= u_hi)) {
+            continue;
+        }
+        v = (M[4] * p[0] + M[5] * p[1] + M[6] * p[2] + M[7]) / w;
+        if (!(v >= v_lo && v <= v_hi)) {
+            continue;
+        }
+        for (j = 0; j < n_boxes; j++) {
+            const good_box2d_t *b = &st->box[j];
+            float *buf;
+            if (!(u >= b->u_min && u <= b->u_max && v >= b->v_min && v <= b->v_max)) {
+                continue;
+            }
+            if (isnan(hgt)) {
+                hgt = p[2] - ground_z(ground, plane, p[0], p[1]);
+            }
+            if (!(hgt > cfg->nonground_m)) {
+                continue; /* ground (or NaN) */
+            }
+            if (st->seen[j]++ % st->stride[j] != 0u) {
+                st->n_decimated++;
+                continue;
+            }
+            if (st->n_pts[j] == cfg->max_points) {
+                /* full: keep every other point, double the stride (deterministic) */
+                float *q = st->pts + j * (size_t)cfg->max_points * 3u;
+                uint16_t k;
+                for (k = 0; k < cfg->max_points / 2u; k++) {
+                    q[3u * k] = q[6u * k];
+                    q[3u * k + 1u] = q[6u * k + 1u];
+                    q[3u * k + 2u] = q[6u * k + 2u];
+                }
+                st->n_decimated += (uint32_t)(st->n_pts[j] - cfg->max_points / 2u);
+                st->n_pts[j] = (uint16_t)(cfg->max_points / 2u);
+                st->stride[j] = (uint16_t)(st->stride[j] * 2u);
+                if ((st->seen[j] - 1u) % st->stride[j] != 0u) {
+                    st->n_decimated++;
+                    continue;
+                }
+            }
+            buf = st->pts + (j * (size_t)cfg->max_points + st->n_pts[j]) * 3u;
+            buf[0] = p[0];
+            buf[1] = p[1];
+            buf[2] = p[2];
+            st->n_pts[j]++;
+        }
+    }
+    return GOOD_OK;
+}
+
+/* camera centre C and the ray A^-1 (u, v, 1) of M = [A | m] (double: A can be badly scaled) */
+static bool camera_ray(const float *M, float u, float v, double C[3], double d[3])
+{
+    const double a = M[0], b = M[1], c = M[2], e = M[4], f = M[5], g = M[6], h = M[8], k = M[9], l = M[10];
+    const double det = a * (f * l - g * k) - b * (e * l - g * h) + c * (e * k - f * h);
+    double inv[9];
+    const double m[3] = {M[3], M[7], M[11]};
+    const double pix[3] = {u, v, 1.0};
+    int r;
+    if (!(fabs(det) > 1e-12)) {
+        return false;
+    }
+    inv[0] = (f * l - g * k) / det;
+    inv[1] = (c * k - b * l) / det;
+    inv[2] = (b * g - c * f) / det;
+    inv[3] = (g * h - e * l) / det;
+    inv[4] = (a * l - c * h) / det;
+    inv[5] = (c * e - a * g) / det;
+    inv[6] = (e * k - f * h) / det;
+    inv[7] = (b * h - a * k) / det;
+    inv[8] = (a * f - b * e) / det;
+    for (r = 0; r < 3; r++) {
+        C[r] = -(inv[3 * r] * m[0] + inv[3 * r + 1] * m[1] + inv[3 * r + 2] * m[2]);
+        d[r] = inv[3 * r] * pix[0] + inv[3 * r + 1] * pix[1] + inv[3 * r + 2] * pix[2];
+    }
+    /* the ray must go to the front of the camera: w = M row 3 . (C + t d) grows with t */
+    if (h * d[0] + k * d[1] + l * d[2] < 0.0) {
+        d[0] = -d[0];
+        d[1] = -d[1];
+        d[2] = -d[2];
+    }
+    return true;
+}
+
+/* non-ground points of one candidate inside the cuboid at (x, y, z) */
+static uint16_t count_inside(const float *pts, uint16_t n, float x, float y, float z, float cy, float sy,
+                             float hl, float hw, float hh)
+{
+    uint16_t i, cnt = 0;
+    for (i = 0; i < n; i++) {
+        const float dx = pts[3u * i] - x, dy = pts[3u * i + 1u] - y, dz = pts[3u * i + 2u] - z;
+        const float a = cy * dx + sy * dy, b = -sy * dx + cy * dy;
+        cnt = (uint16_t)(cnt + (fabsf(a) <= hl && fabsf(b) <= hw && fabsf(dz) <= hh));
+    }
+    return cnt;
+}
+
+good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_add_camera_t *cam,
+                             const good_ground_state_t *ground, const float plane[3], good_box3d_t *box,
+                             good_add_info_t *info)
+{
+    const good_add_config_t *cfg;
+    const good_box2d_t *b2;
+    const float *prior, *pts;
+    double C[3], d[3], t;
+    float gx, gy, rx, ry, rn, best_iou = -1.0f, best_yaw = 0.0f, cx, cy, cz, hl, hw, hh, c_yaw, s_yaw;
+    uint16_t n, k;
+    int it;
+    GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL && cam != NULL && box != NULL && info != NULL &&
+                              plane != NULL && j < st->n_cand,
+                          GOOD_ERR_INVAL);
+    cfg = st->cfg;
+    memset(info, 0, sizeof *info);
+    b2 = &st->box[j];
+    info->outcome = GOOD_ADD_INVALID;
+    if (b2->class_id < 0 || b2->class_id >= GOOD_MAX_CLASSES) {
+        return GOOD_ERR_RANGE;
+    }
+    prior = cfg->size_prior[b2->class_id];
+    if (!(prior[0] > 0.0f) || !(b2->u_max > b2->u_min && b2->v_max > b2->v_min)) {
+        return GOOD_ERR_RANGE;
+    }
+    /* the ray through the middle of the bottom edge meets the ground */
+    if (!camera_ray(cam->M, 0.5f * (b2->u_min + b2->u_max), b2->v_max, C, d)) {
+        return GOOD_ERR_RANGE;
+    }
+    info->outcome = GOOD_ADD_HORIZON;
+    if (!(d[2] < -1e-9)) {
+        return GOOD_NOTE_REJECTED; /* at or above the horizon */
+    }
+    t = ((double)ground_z(NULL, plane, (float)C[0], (float)C[1]) - C[2]) / d[2];
+    for (it = 0; it < 4 && ground != NULL && t > 0.0; it++) { /* follow the grid's ground */
+        const double zg = good_ground_z(ground, (float)(C[0] + t * d[0]), (float)(C[1] + t * d[1]));
+        t = (zg - C[2]) / d[2];
+    }
+    gx = (float)(C[0] + t * d[0]);
+    gy = (float)(C[1] + t * d[1]);
+    rx = gx - (float)C[0];
+    ry = gy - (float)C[1];
+    rn = sqrtf(rx * rx + ry * ry);
+    if (!(t > 0.0) || !(rn > 0.1f && rn <= cfg->max_range_m) || !isfinite(gx) || !isfinite(gy)) {
+        return GOOD_NOTE_REJECTED;
+    }
+    rx /= rn;
+    ry /= rn;
+    /* yaw that fits the box best; the cuboid's near side touches the ground hit */
+    hl = 0.5f * prior[0];
+    hw = 0.5f * prior[1];
+    hh = 0.5f * prior[2];
+    for (k = 0; k < cfg->n_yaw; k++) {
+        const float yaw = (float)k * GOOD_PI_F / (float)cfg->n_yaw;
+        const float rel = yaw - atan2f(ry, rx);
+        const float push = hl * fabsf(cosf(rel)) + hw * fabsf(sinf(rel));
+        good_box3d_t c;
+        good_box2d_t r;
+        uint32_t fl = 0;
+        float iou = 0.0f;
+        c.center[0] = gx + push * rx;
+        c.center[1] = gy + push * ry;
+        c.center[2] = ground_z(ground, plane, c.center[0], c.center[1]) + hh;
+        c.size_m[0] = prior[0];
+        c.size_m[1] = prior[1];
+        c.size_m[2] = prior[2];
+        c.yaw = yaw;
+        c.score = 0.0f;
+        c.class_id = b2->class_id;
+        if (good_project_box3d(cam->M, cam->w_near_m, &c, cam->width_px, cam->height_px, &r, &fl) >= 0 &&
+            (fl & GOOD_PROJ_IN_IMAGE) != 0u && good_iou_2d(&r, b2, &iou) >= 0 && iou > best_iou) {
+            best_iou = iou;
+            best_yaw = yaw;
+        }
+    }
+    {
+        const float rel = best_yaw - atan2f(ry, rx);
+        const float push = hl * fabsf(cosf(rel)) + hw * fabsf(sinf(rel));
+        cx = gx + push * rx;
+        cy = gy + push * ry;
+        cz = ground_z(ground, plane, cx, cy) + hh;
+    }
+    info->fit_iou = best_iou > 0.0f ? best_iou : 0.0f;
+    info->depth0_m = info->depth_m = sqrtf((cx - (float)C[0]) * (cx - (float)C[0]) + (cy - (float)C[1]) * (cy - (float)C[1]));
+    c_yaw = cosf(best_yaw);
+    s_yaw = sinf(best_yaw);
+    n = st->n_pts[j];
+    pts = st->pts + j * (size_t)cfg->max_points * 3u;
+    info->n_points = n;
+    box->size_m[0] = prior[0];
+    box->size_m[1] = prior[1];
+    box->size_m[2] = prior[2];
+    box->yaw = good_wrap_pi(best_yaw);
+    box->score = b2->score;
+    box->class_id = b2->class_id;
+    if (n < cfg->min_points || n == 0u) {
+        box->center[0] = cx;
+        box->center[1] = cy;
+        box->center[2] = cz;
+        info->outcome = cfg->camera_only ? GOOD_ADD_OK : GOOD_ADD_NO_POINTS;
+        return cfg->camera_only ? GOOD_OK : GOOD_NOTE_REJECTED;
+    }
+    /* the depth sweep along the ray (Algorithm 1, or both ways) */
+    {
+        const int N = (int)cfg->n_steps;
+        int i, best_i = 0;
+        uint16_t best = count_inside(pts, n, cx, cy, cz, c_yaw, s_yaw, hl, hw, hh);
+        const uint16_t c0 = best;
+        bool moved = false;
+        if (cfg->mode == GOOD_ADD_PAPER) {
+            uint16_t prev = c0;
+            for (i = 1; i <= N; i++) {
+                const float x = cx + (float)i * cfg->step_m * rx, y = cy + (float)i * cfg->step_m * ry;
+                const uint16_t ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + hh, c_yaw, s_yaw,
+                                                 hl, hw, hh);
+                if (ci < prev) { /* the first drop: one step back */
+                    best_i = i - 1;
+                    best = prev;
+                    moved = true;
+                    break;
+                }
+                prev = ci;
+            }
+        } else {
+            for (i = -N; i <= N; i++) {
+                const float x = cx + (float)i * cfg->step_m * rx, y = cy + (float)i * cfg->step_m * ry;
+                uint16_t ci;
+                if (i == 0 || info->depth0_m + (float)i * cfg->step_m < 0.5f) {
+                    continue;
+                }
+                ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + hh, c_yaw, s_yaw, hl, hw, hh);
+                if (ci > best || (ci == best && ci > 0u && i > best_i)) {
+                    /* ties: the farthest, as Algorithm 1 walks to the end of a plateau
+                     * (the LiDAR sees the near faces) */
+                    best = ci;
+                    best_i = i;
+                }
+            }
+            moved = best > 0u;
+        }
+        if (moved) {
+            cx += (float)best_i * cfg->step_m * rx;
+            cy += (float)best_i * cfg->step_m * ry;
+            cz = ground_mean(ground, plane, cx, cy, cfg->ground_radius_m) + hh;
+            info->swept = true;
+            info->depth_m = info->depth0_m + (float)best_i * cfg->step_m;
+        }
+        info->best_count = best;
+    }
+    box->center[0] = cx;
+    box->center[1] = cy;
+    box->center[2] = cz;
+    info->outcome = GOOD_ADD_OK;
+    return GOOD_OK;
+}
+
+/* ---- libccd: box support and centre (GJK intersection test) ---- */
+typedef struct ccd_box {
+    ccd_real_t c[3], h[3], cy, sy;
+} ccd_box_t;
+
+static void box_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *out)
+{
+    const ccd_box_t *b = (const ccd_box_t *)obj;
+    const ccd_real_t dx = ccdVec3X(dir), dy = ccdVec3Y(dir), dz = ccdVec3Z(dir);
+    const ccd_real_t a = b->cy * dx + b->sy * dy, e = -b->sy * dx + b->cy * dy; /* box frame */
+    const ccd_real_t la = a >= 0 ? b->h[0] : -b->h[0], le = e >= 0 ? b->h[1] : -b->h[1];
+    const ccd_real_t lz = dz >= 0 ? b->h[2] : -b->h[2];
+    ccdVec3Set(out, b->c[0] + b->cy * la - b->sy * le, b->c[1] + b->sy * la + b->cy * le, b->c[2] + lz);
+}
+
+static void box_center(const void *obj, ccd_vec3_t *out)
+{
+    const ccd_box_t *b = (const ccd_box_t *)obj;
+    ccdVec3Set(out, b->c[0], b->c[1], b->c[2]);
+}
+
+static void to_ccd(const good_box3d_t *g, const float origin[3], float shrink, ccd_box_t *b)
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        b->c[i] = (ccd_real_t)g->center[i] - (ccd_real_t)origin[i]; /* relative: well-scaled numbers */
+        b->h[i] = 0.5 * (ccd_real_t)g->size_m[i] * (ccd_real_t)shrink;
+    }
+    b->cy = cos((double)g->yaw);
+    b->sy = sin((double)g->yaw);
+}
+
+bool good_add_overlap(const good_box3d_t *a, const good_box3d_t *b, float shrink, uint16_t max_iterations)
+{
+    ccd_t ccd;
+    ccd_box_t ba, bb;
+    float dx, dy, ra, rb;
+    if (a == NULL || b == NULL) {
+        return false;
+    }
+    /* bounding circles first: most pairs are far apart */
+    dx = a->center[0] - b->center[0];
+    dy = a->center[1] - b->center[1];
+    ra = 0.5f * shrink * sqrtf(a->size_m[0] * a->size_m[0] + a->size_m[1] * a->size_m[1]);
+    rb = 0.5f * shrink * sqrtf(b->size_m[0] * b->size_m[0] + b->size_m[1] * b->size_m[1]);
+    if (!(dx * dx + dy * dy <= (ra + rb) * (ra + rb))) {
+        return false;
+    }
+    to_ccd(a, a->center, shrink, &ba);
+    to_ccd(b, a->center, shrink, &bb);
+    CCD_INIT(&ccd);
+    ccd.support1 = box_support;
+    ccd.support2 = box_support;
+    ccd.center1 = box_center;
+    ccd.center2 = box_center;
+    ccd.max_iterations = max_iterations;
+    /* GJK, not MPR: libccd 2.1's MPR portal loops have no iteration bound
+     * (max_iterations is read by GJK only), and ccdMPRIntersect never
+     * returned on a garbage frame of test_pipeline; GJK stops after
+     * max_iterations. Both allocate nothing. */
+    return ccdGJKIntersect(&ba, &bb, &ccd) != 0;
+}

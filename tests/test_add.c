@@ -1,0 +1,342 @@
+/* SPDX-License-Identifier: MIT */
+/* Add stage: cuboid from a 2D box on a synthetic KITTI-like rig, the depth
+ * sweep, bad input (no points, NaN points, points behind, horizon, border,
+ * a frustum over max_points), libccd overlap against IoU3D, config, no heap. */
+#include "good_test.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "good/good_add.h"
+#include "good/good_geometry.h"
+#include "good/good_pipeline.h"
+#include "heap_guard.h"
+
+#define NPTS 40000
+static float g_pts[NPTS * 4];
+static good_add_config_t g_cfg;
+static good_add_state_t g_st;
+static float g_ws[GOOD_ADD_WORKSPACE_BYTES(512) / sizeof(float)];
+static float g_M[12];
+static const float g_plane[3] = {-1.73f, 0.0f, 0.0f};
+static good_add_camera_t g_cam;
+
+/* KITTI-like camera: f = 720 px, 1242 x 375, 1.65 m above the road looking
+ * along LiDAR +x; LiDAR 1.73 m above the road (camera 0.08 m below it). */
+static void rig(void)
+{
+    good_camera_t c;
+    memset(&c, 0, sizeof c);
+    c.P[0] = 720.0f; c.P[2] = 621.0f; c.P[5] = 720.0f; c.P[6] = 187.5f; c.P[10] = 1.0f;
+    /* camera x = -y_lidar, y = -z_lidar, z = x_lidar */
+    c.T_cam_lidar.R[1] = -1.0f; c.T_cam_lidar.R[5] = -1.0f; c.T_cam_lidar.R[6] = 1.0f;
+    c.T_cam_lidar.t[1] = -0.08f;
+    c.width_px = 1242.0f;
+    c.height_px = 375.0f;
+    good_camera_matrix(&c, g_M);
+    g_cam.M = g_M;
+    g_cam.width_px = 1242.0f;
+    g_cam.height_px = 375.0f;
+    g_cam.w_near_m = 0.1f;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    rig();
+    good_add_config_default(&g_cfg);
+    return good_add_init(&g_st, &g_cfg, g_ws, sizeof g_ws) == GOOD_OK ? 0 : -1;
+}
+
+/* ground points everywhere ahead, plus the visible surfaces of a car at (x, y) */
+static size_t scene(const good_box3d_t *car, size_t n_car, good_rng_t *r)
+{
+    size_t n = 0;
+    while (n < NPTS - n_car) {
+        g_pts[4 * n + 0] = (float)good_rng_uniform(r, 2, 60);
+        g_pts[4 * n + 1] = (float)good_rng_uniform(r, -20, 20);
+        g_pts[4 * n + 2] = -1.73f + (float)good_rng_uniform(r, -0.02, 0.02);
+        g_pts[4 * n + 3] = 0.0f;
+        n++;
+    }
+    for (; n < NPTS; n++) { /* the car's near face and top: returns inside the box */
+        const float a = (float)good_rng_uniform(r, -0.5, -0.3) * car->size_m[0];
+        const float b = (float)good_rng_uniform(r, -0.5, 0.5) * car->size_m[1];
+        const float c = (float)good_rng_uniform(r, -0.3, 0.5) * car->size_m[2];
+        const float cy = cosf(car->yaw), sy = sinf(car->yaw);
+        g_pts[4 * n + 0] = car->center[0] + cy * a - sy * b;
+        g_pts[4 * n + 1] = car->center[1] + sy * a + cy * b;
+        g_pts[4 * n + 2] = car->center[2] + c;
+        g_pts[4 * n + 3] = 0.0f;
+    }
+    return n;
+}
+
+static good_box3d_t car_at(float x, float y, float yaw)
+{
+    good_box3d_t b;
+    memset(&b, 0, sizeof b);
+    b.center[0] = x;
+    b.center[1] = y;
+    b.size_m[0] = 3.88f;
+    b.size_m[1] = 1.63f;
+    b.size_m[2] = 1.53f;
+    b.center[2] = -1.73f + 0.5f * b.size_m[2];
+    b.yaw = yaw;
+    b.class_id = GOOD_CLASS_CAR;
+    return b;
+}
+
+static good_box2d_t box_of(const good_box3d_t *b)
+{
+    good_box2d_t r;
+    uint32_t fl = 0;
+    assert_int_equal(good_project_box3d(g_M, 0.1f, b, 1242.0f, 375.0f, &r, &fl), GOOD_OK);
+    r.score = 0.9f;
+    r.class_id = b->class_id;
+    return r;
+}
+
+static void test_add_recovers_depth(void **state)
+{
+    static const float dist[4] = {8.0f, 15.0f, 25.0f, 40.0f};
+    good_rng_t r;
+    int i;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 7u;
+    for (i = 0; i < 4; i++) {
+        const good_box3d_t car = car_at(dist[i], 1.5f, 0.3f);
+        const good_box2d_t b2 = box_of(&car);
+        const size_t n = scene(&car, 3000, &r);
+        good_box3d_t out;
+        good_add_info_t info;
+        assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+        assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+        assert_int_equal(info.outcome, GOOD_ADD_OK);
+        assert_true(info.n_points > 100u); /* non-ground only: the ground points were left out */
+        assert_true(info.fit_iou > 0.5f);
+        /* the centre within a metre of the truth, along the ray and across it */
+        assert_true(fabsf(out.center[0] - car.center[0]) < 1.0f);
+        assert_true(fabsf(out.center[1] - car.center[1]) < 0.5f);
+        assert_true(fabsf(out.center[2] - car.center[2]) < 0.1f);
+        assert_int_equal(out.class_id, GOOD_CLASS_CAR);
+        assert_true(out.score == 0.9f);
+    }
+}
+
+static void test_add_paper_sweep_moves_into_points(void **state)
+{
+    /* the box says 15 m but the points are 1.4 m farther: the ground ray
+     * gives the near estimate, Algorithm 1 walks to the points */
+    good_rng_t r;
+    good_box3d_t car = car_at(15.0f, 0.0f, 0.0f), far = car_at(16.4f, 0.0f, 0.0f), out;
+    const good_box2d_t b2 = box_of(&car);
+    good_add_info_t info;
+    size_t n;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 8u;
+    n = scene(&far, 3000, &r);
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_true(info.swept);
+    assert_true(info.depth_m > info.depth0_m + 0.5f);
+    assert_true(fabsf(out.center[0] - far.center[0]) < 0.6f);
+    /* both ways finds it too */
+    g_cfg.mode = GOOD_ADD_BOTH_WAYS;
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_true(fabsf(out.center[0] - far.center[0]) < 0.6f);
+    g_cfg.mode = GOOD_ADD_PAPER;
+}
+
+static void test_add_bad_points(void **state)
+{
+    good_rng_t r;
+    const good_box3d_t car = car_at(15.0f, 0.0f, 0.0f);
+    const good_box2d_t b2 = box_of(&car);
+    good_box3d_t out, out_nan;
+    good_add_info_t info, info_nan;
+    size_t n, i;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 9u;
+    /* empty cloud: no points -> rejected (counted by the caller), or camera-only */
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, NULL, 0, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_NOTE_REJECTED);
+    assert_int_equal(info.outcome, GOOD_ADD_NO_POINTS);
+    g_cfg.camera_only = true;
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_true(fabsf(out.center[0] - car.center[0]) < 1.0f); /* the ground ray alone */
+    g_cfg.camera_only = false;
+    /* NaN points are skipped: the same cuboid as without them */
+    n = scene(&car, 3000, &r);
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    for (i = 0; i < n; i += 7) {
+        g_pts[4 * i + (i % 3)] = (i % 2) ? NAN : INFINITY;
+    }
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out_nan, &info_nan), GOOD_OK);
+    assert_true(info_nan.n_points < info.n_points);
+    assert_true(isfinite(out_nan.center[0]) && fabsf(out_nan.center[0] - out.center[0]) < 0.5f);
+    /* points all behind the camera: none in the frustum */
+    for (i = 0; i < n; i++) {
+        g_pts[4 * i] = -fabsf(isfinite(g_pts[4 * i]) ? g_pts[4 * i] : 5.0f) - 1.0f;
+    }
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_NOTE_REJECTED);
+    assert_int_equal(info.n_points, 0);
+}
+
+static void test_add_horizon_border_capacity(void **state)
+{
+    good_box2d_t b[GOOD_ADD_MAX_CANDIDATES + 1];
+    good_box3d_t out;
+    good_add_info_t info;
+    good_rng_t r;
+    const good_box3d_t car = car_at(6.0f, -2.5f, 0.0f);
+    size_t n, j;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 10u;
+    n = scene(&car, 3000, &r);
+    /* a box whose bottom is above the horizon row (187.5): its ray never meets the ground */
+    memset(b, 0, sizeof b);
+    b[0].u_min = 600; b[0].u_max = 640; b[0].v_min = 100; b[0].v_max = 180; b[0].score = 0.9f;
+    b[0].class_id = GOOD_CLASS_CAR;
+    /* a box cut by the image's right border */
+    b[1] = box_of(&car);
+    b[1].u_max = fminf(b[1].u_max, 1242.0f);
+    /* a class without a size prior */
+    b[2] = b[1];
+    b[2].class_id = 5;
+    assert_int_equal(good_add_collect(&g_st, &g_cam, b, 3, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_NOTE_REJECTED);
+    assert_int_equal(info.outcome, GOOD_ADD_HORIZON);
+    assert_true(good_add_build(&g_st, 1, &g_cam, NULL, g_plane, &out, &info) >= 0);
+    assert_true(info.outcome == GOOD_ADD_OK && isfinite(out.center[0]) && isfinite(out.center[1]));
+    assert_int_equal(good_add_build(&g_st, 2, &g_cam, NULL, g_plane, &out, &info), GOOD_ERR_RANGE);
+    assert_int_equal(info.outcome, GOOD_ADD_INVALID);
+    /* over the candidate capacity: refused, nothing written */
+    for (j = 0; j <= GOOD_ADD_MAX_CANDIDATES; j++) {
+        b[j] = b[1];
+    }
+    assert_int_equal(good_add_collect(&g_st, &g_cam, b, GOOD_ADD_MAX_CANDIDATES + 1, g_pts, n, 4, NULL, g_plane),
+                     GOOD_ERR_CAPACITY);
+}
+
+static void test_add_frustum_over_capacity(void **state)
+{
+    /* 20000 car points in one frustum, 512 kept: thinned evenly and counted */
+    good_rng_t r;
+    const good_box3d_t car = car_at(12.0f, 0.0f, 0.0f);
+    const good_box2d_t b2 = box_of(&car);
+    good_box3d_t out1, out2;
+    good_add_info_t info;
+    size_t n;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 11u;
+    n = scene(&car, 20000, &r);
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_true(g_st.n_decimated > 10000u);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out1, &info), GOOD_OK);
+    assert_true(info.n_points <= 512u && info.n_points >= 256u);
+    assert_true(fabsf(out1.center[0] - car.center[0]) < 1.0f);
+    /* deterministic */
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out2, &info), GOOD_OK);
+    assert_memory_equal(out1.center, out2.center, sizeof out1.center);
+    assert_true(out1.yaw == out2.yaw);
+}
+
+static void test_add_overlap_matches_iou(void **state)
+{
+    /* libccd GJK says "overlap" exactly when the exact 3D IoU of the shrunk boxes is > 0
+     * (away from touching: pairs within 1 mm of contact are skipped) */
+    good_rng_t r;
+    int i, n_hit = 0, n_checked = 0;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 12u;
+    for (i = 0; i < 4000; i++) {
+        good_box3d_t a = car_at(0.0f, 0.0f, (float)good_rng_uniform(&r, -3.1, 3.1));
+        good_box3d_t b = car_at((float)good_rng_uniform(&r, -5, 5), (float)good_rng_uniform(&r, -4, 4),
+                                (float)good_rng_uniform(&r, -3.1, 3.1));
+        good_box3d_t as = a, bs = b, grown;
+        float iou = 0.0f, iou_g = 0.0f;
+        int k;
+        b.center[2] += (float)good_rng_uniform(&r, -2, 2);
+        bs = b;
+        for (k = 0; k < 3; k++) {
+            as.size_m[k] *= 0.9f;
+            bs.size_m[k] *= 0.9f;
+        }
+        assert_int_equal(good_iou_3d(&as, &bs, &iou), GOOD_OK);
+        grown = bs;
+        for (k = 0; k < 3; k++) {
+            grown.size_m[k] += 0.002f;
+        }
+        assert_int_equal(good_iou_3d(&as, &grown, &iou_g), GOOD_OK);
+        if ((iou > 0.0f) != (iou_g > 0.0f)) {
+            continue; /* within a millimetre of touching */
+        }
+        n_checked++;
+        n_hit += iou > 0.0f;
+        assert_int_equal(good_add_overlap(&a, &b, 0.9f, 100), iou > 0.0f);
+    }
+    assert_true(n_checked > 3900 && n_hit > 500 && n_hit < n_checked - 500);
+}
+
+static void test_add_config_and_workspace(void **state)
+{
+    good_add_config_t c;
+    good_add_state_t s;
+    (void)state;
+    good_add_config_default(&c);
+    assert_int_equal(good_add_init(&s, &c, g_ws, sizeof g_ws - 4), GOOD_ERR_WORKSPACE);
+    assert_int_equal(good_add_init(&s, &c, NULL, 0), GOOD_ERR_WORKSPACE);
+    c.step_m = NAN;
+    assert_int_equal(good_add_init(&s, &c, g_ws, sizeof g_ws), GOOD_ERR_INVAL);
+    good_add_config_default(&c);
+    c.size_prior[1][1] = -1.0f;
+    assert_int_equal(good_add_init(&s, &c, g_ws, sizeof g_ws), GOOD_ERR_INVAL);
+    good_add_config_default(&c);
+    c.n_steps = 0;
+    assert_int_equal(good_add_init(&s, &c, g_ws, sizeof g_ws), GOOD_ERR_INVAL);
+    good_add_config_default(&c);
+    c.max_points = 9000;
+    assert_int_equal(good_add_init(&s, &c, g_ws, sizeof g_ws), GOOD_ERR_INVAL);
+}
+
+static void test_add_zero_heap(void **state)
+{
+    good_rng_t r;
+    const good_box3d_t car = car_at(20.0f, 2.0f, 1.0f);
+    const good_box2d_t b2 = box_of(&car);
+    good_box3d_t out;
+    good_add_info_t info;
+    good_heap_counts_t c;
+    size_t n;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 13u;
+    n = scene(&car, 3000, &r);
+    good_heap_guard_begin();
+    (void)good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane);
+    (void)good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info);
+    (void)good_add_overlap(&out, &car, 0.9f, 100);
+    c = good_heap_guard_end();
+    assert_int_equal(good_heap_calls(&c), 0);
+    assert_int_equal(info.outcome, GOOD_ADD_OK);
+    assert_true(good_add_overlap(&out, &car, 0.9f, 100));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_add_recovers_depth, setup),
+        cmocka_unit_test_setup(test_add_paper_sweep_moves_into_points, setup),
+        cmocka_unit_test_setup(test_add_bad_points, setup),
+        cmocka_unit_test_setup(test_add_horizon_border_capacity, setup),
+        cmocka_unit_test_setup(test_add_frustum_over_capacity, setup),
+        cmocka_unit_test(test_add_overlap_matches_iou),
+        cmocka_unit_test(test_add_config_and_workspace),
+        cmocka_unit_test_setup(test_add_zero_heap, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
