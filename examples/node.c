@@ -1,0 +1,278 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * good-node: the fusion as firmware runs it. Subscribes to the detections,
+ * points and calibration on an LCM URL (udpm:// on a vehicle), assembles
+ * frames, fuses, tracks, and publishes the objects (GOOD_OBJECTS) and
+ * diagnostics (GOOD_DIAG). SIGINT / SIGTERM end it cleanly with a summary.
+ *
+ *   good-node [--url URL] [--cameras N] [--warmup FRAMES] [--max-seconds S] [--quiet]
+ *
+ * All state is static; the two workspaces are allocated once before the
+ * loop. The loop (lcm_handle_timeout -> ingest -> collector -> fuser ->
+ * tracker -> encode -> lcm_publish) makes no heap call of its own. Built as
+ * good-node-heapcheck (GOOD_NODE_HEAP_GUARD), it counts every heap call of
+ * the process, LCM's included, in each loop iteration after the warm-up and
+ * prints the total at exit.
+ *
+ * Transport drops are reported, not hidden: sweeps whose id never came out
+ * of the collector are counted as gaps, and the ingest counters (late,
+ * duplicate, timeout, cameras missing...) are published every frame.
+ */
+#define _POSIX_C_SOURCE 200809L /* sigaction, clock_gettime */
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "good/good.h"
+#include "good/good_lcm.h"
+#include "good/good_pipeline.h"
+#include "good/good_track.h"
+#ifdef GOOD_NODE_HEAP_GUARD
+#include "heap_guard.h"
+#endif
+
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+/* The receive clock of LCM (recv_utime is wall-clock time in us). */
+static int64_t wall_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static good_fuser_config_t g_fcfg;
+static good_fuser_t g_fuser;
+static good_track_config_t g_tcfg;
+static good_track_state_t g_tracker;
+static good_collector_config_t g_ccfg;
+static good_collector_t g_col;
+static good_lcm_io_t g_io;
+static good_object_t g_fused[GOOD_MAX_OBJECTS];
+static good_object_t g_tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
+
+/* LCM's udpm receiver keeps small packets in a ring buffer and, when a burst
+ * fills it, allocates a larger ring (lcm_buf_allocate_data) inside
+ * lcm_handle_timeout (it grows by 1.5x: 2 allocations of 300 KB, 460 KB, ...
+ * in about one run in three of the netns test). Grow it at start-up instead: publish a
+ * burst to ourselves (multicast loopback) and handle it, so the loop later
+ * meets a ring that already holds such a burst. */
+static void on_warm(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)rbuf;
+    (void)channel;
+    (*(int *)user)++;
+}
+
+static void warm_receive_ring(lcm_t *lcm, const char *url)
+{
+    static uint8_t blob[64000];
+    int got = 0, i, tries;
+    lcm_subscription_t *sub;
+    if (url != NULL && strncmp(url, "udpm://", 7) != 0) {
+        return; /* only udpm has the ring (and a file:// reader must not lose events) */
+    }
+    sub = lcm_subscribe(lcm, "GOOD_NODE_WARMUP", on_warm, &got);
+    if (sub == NULL) {
+        return;
+    }
+    for (i = 0; i < 28; i++) {
+        /* about 1.8 MB left unhandled (the subscriber queue holds 30), paced so that
+         * the read thread moves each one from the socket into the ring: the ring
+         * must grow to hold them (a frame with a full scan is about 1 MB) */
+        struct timespec d = {0, 2000000};
+        (void)lcm_publish(lcm, "GOOD_NODE_WARMUP", blob, sizeof blob);
+        nanosleep(&d, NULL);
+    }
+    for (tries = 0; tries < 100 && got < 28; tries++) {
+        if (lcm_handle_timeout(lcm, 20) <= 0 && got > 0) {
+            break;
+        }
+    }
+    fprintf(stderr, "good-node: receive warm-up: %d of 28 self-published messages handled\n", got);
+    lcm_unsubscribe(lcm, sub);
+}
+
+int main(int argc, char **argv)
+{
+    const char *url = "udpm://239.255.76.67:7667?ttl=0";
+    int i, quiet = 0, warmup = 5;
+    double max_seconds = 0.0;
+    lcm_t *lcm;
+    void *fuser_ws, *col_ws;
+    size_t fuser_ws_bytes;
+    uint32_t calib_seq = 0;
+    uint64_t frames = 0, objects = 0, gaps = 0, publish_errors = 0;
+    uint64_t heap_calls = 0, heap_iters = 0;
+    int64_t last_sweep = -1, t_start;
+    struct sigaction sa;
+    good_collector_config_default(&g_ccfg);
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--url") == 0 && v) url = argv[++i];
+        else if (strcmp(a, "--cameras") == 0 && v) g_ccfg.n_cameras = (uint8_t)atoi(argv[++i]);
+        else if (strcmp(a, "--warmup") == 0 && v) warmup = atoi(argv[++i]);
+        else if (strcmp(a, "--max-seconds") == 0 && v) max_seconds = atof(argv[++i]);
+        else if (strcmp(a, "--quiet") == 0) quiet = 1;
+        else {
+            fprintf(stderr, "usage: good-node [--url URL] [--cameras N] [--warmup FRAMES] [--max-seconds S] [--quiet]\n");
+            return 2;
+        }
+    }
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    /* ---- init: every allocation happens here ---- */
+    good_fuser_config_default(&g_fcfg);
+    good_track_config_default(&g_tcfg);
+    fuser_ws_bytes = good_fuser_workspace_bytes(&g_fcfg);
+    fuser_ws = NULL;
+    col_ws = malloc(good_collector_workspace_bytes(&g_ccfg));
+    if (posix_memalign(&fuser_ws, 16, fuser_ws_bytes) != 0 || col_ws == NULL ||
+        good_collector_init(&g_col, &g_ccfg, col_ws, good_collector_workspace_bytes(&g_ccfg)) < 0 ||
+        good_lcm_io_init(&g_io, NULL, &g_col) < 0) {
+        fprintf(stderr, "good-node: init failed\n");
+        return 1;
+    }
+    lcm = lcm_create(url);
+    if (lcm == NULL || good_lcm_io_subscribe(&g_io, lcm) < 0) {
+        fprintf(stderr, "good-node: cannot open %s\n", url);
+        return 1;
+    }
+    warm_receive_ring(lcm, url);
+    if (!quiet) {
+        fprintf(stderr, "good-node: listening on %s\n", url);
+    }
+    t_start = wall_us();
+
+    /* ---- the loop ---- */
+    while (!g_stop) {
+        good_frame_t f;
+        good_collector_info_t info;
+        bool ready = true;
+        const good_calib_t *calib;
+        uint32_t seq;
+        int r;
+#ifdef GOOD_NODE_HEAP_GUARD
+        const bool counting = frames >= (uint64_t)warmup;
+        if (counting) good_heap_guard_begin();
+#endif
+        r = lcm_handle_timeout(lcm, 50);
+        if (r < 0) {
+            if (!g_stop) fprintf(stderr, "good-node: lcm_handle_timeout failed\n");
+            break; /* a signal interrupts the wait: the clean way out */
+        }
+        calib = good_lcm_io_calib(&g_io, &seq);
+        if (calib != NULL && seq != calib_seq) {
+            /* a new calibration: (re)initialise (allocates in NLopt's create: not the per-frame path) */
+            if (calib_seq != 0u) good_fuser_deinit(&g_fuser);
+            if (good_fuser_init(&g_fuser, &g_fcfg, calib) < 0 ||
+                good_fuser_set_workspace(&g_fuser, fuser_ws, fuser_ws_bytes) < 0 ||
+                good_track_init(&g_tracker, &g_tcfg) < 0) {
+                fprintf(stderr, "good-node: calibration refused by the fuser\n");
+                break;
+            }
+            g_ccfg.n_cameras = calib->n_cameras;
+            calib_seq = seq;
+        }
+        while (ready && calib_seq != 0u) {
+            size_t n = 0, nt = 0;
+            good_fuse_stats_t s;
+            good_lcm_diag_t d;
+            const good_object_t *objs = g_fused;
+            (void)good_collector_pop(&g_col, wall_us(), &f, &info, &ready);
+            if (!ready) break;
+            if (good_fuser_step(&g_fuser, &f, g_fused, GOOD_MAX_OBJECTS, &n, &s) < 0) {
+                n = 0;
+                memset(&s, 0, sizeof s);
+            }
+            if (good_track_step(&g_tracker, f.t_us, g_fused, n, NULL, g_tracked,
+                                sizeof g_tracked / sizeof g_tracked[0], &nt, NULL) >= 0) {
+                objs = g_tracked;
+                n = nt;
+            }
+            if (last_sweep >= 0 && info.sweep_id > last_sweep + 1) {
+                gaps += (uint64_t)(info.sweep_id - last_sweep - 1);
+            }
+            last_sweep = info.sweep_id;
+            if (good_lcm_io_publish_objects(&g_io, lcm, f.t_us, info.sweep_id, info.cameras_present, objs, n) < 0) {
+                publish_errors++;
+            }
+            memset(&d, 0, sizeof d);
+            d.t_us = f.t_us;
+            d.sweep_id = info.sweep_id;
+            d.info = &info;
+            d.stats = &s;
+            d.n_points = (uint32_t)f.n_points;
+            d.rx_gaps = (int64_t)gaps;
+            if (good_lcm_io_publish_diag(&g_io, lcm, &d) < 0) {
+                publish_errors++;
+            }
+            frames++;
+            objects += n;
+        }
+#ifdef GOOD_NODE_HEAP_GUARD
+        if (counting) {
+            good_heap_counts_t hc = good_heap_guard_end();
+            if (good_heap_calls(&hc) > 0u && heap_calls < 20u) {
+                fprintf(stderr, "good-node: iteration %llu (frame %llu, lcm_handle_timeout %d): %zu allocs, %zu frees, %zu bytes\n",
+                        (unsigned long long)heap_iters, (unsigned long long)frames, r, hc.n_alloc, hc.n_free, hc.bytes);
+            }
+            heap_calls += good_heap_calls(&hc);
+            heap_iters++;
+        }
+#endif
+        if (max_seconds > 0.0 && (double)(wall_us() - t_start) * 1e-6 > max_seconds) {
+            break;
+        }
+    }
+
+    /* ---- clean shutdown ---- */
+    {
+        const good_lcm_counters_t *c = good_collector_counters(&g_col);
+        bool ready = true;
+        good_frame_t f;
+        uint64_t unfused = 0;
+        while (ready) { /* what is still pending is not fused after a stop: counted */
+            (void)good_collector_flush(&g_col, &f, NULL, &ready);
+            unfused += ready;
+        }
+        printf("good-node: %llu frames, %llu objects, sweep id gaps %llu, pending at stop %llu, publish errors %llu\n"
+               "good-node: rx %llu, invalid %llu, late %llu, duplicate %llu, unmatched 2D %llu, overflow %llu, "
+               "timeout %llu, cameras missing %llu, points incomplete %llu\n",
+               (unsigned long long)frames, (unsigned long long)objects, (unsigned long long)gaps,
+               (unsigned long long)unfused, (unsigned long long)publish_errors,
+               (unsigned long long)c->rx_messages, (unsigned long long)c->drop_invalid,
+               (unsigned long long)c->drop_late, (unsigned long long)c->drop_duplicate,
+               (unsigned long long)c->drop_unmatched_2d,
+               (unsigned long long)(c->drop_overflow + c->drop_points_orphan), (unsigned long long)c->n_timeout,
+               (unsigned long long)c->n_cameras_missing, (unsigned long long)c->n_points_incomplete);
+#ifdef GOOD_NODE_HEAP_GUARD
+        printf("good-node: heap calls after %d warm-up frames: %llu in %llu loop iterations "
+               "(lcm_handle_timeout + ingest + fuse + track + lcm_publish)\n",
+               warmup, (unsigned long long)heap_calls, (unsigned long long)heap_iters);
+#else
+        (void)heap_calls;
+        (void)heap_iters;
+        (void)warmup;
+#endif
+        fflush(stdout);
+    }
+    lcm_destroy(lcm);
+    if (calib_seq != 0u) good_fuser_deinit(&g_fuser);
+    free(fuser_ws);
+    free(col_ws);
+    return 0;
+}

@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: MIT
+# io_lcm: the .lcm types (lcm/*.lcm, generated at build time with
+# `lcm-gen -c --c-no-pubsub`: codec only, no _publish helper that mallocs),
+# frame assembly and the LCM binding. Linux only, optional (GOOD_WITH_LCM).
+file(GLOB GOOD_LCM_TYPES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcm/*.lcm)
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/lcmgen)
+set(GOOD_LCM_GEN_SOURCES "")
+set(GOOD_LCM_GEN_HEADERS "")
+foreach(t box3d_t box2d_t det3d_t det2d_t points_t camera_t calib_t object_t objects_t diag_t)
+  list(APPEND GOOD_LCM_GEN_SOURCES ${_gen}/good_msg_${t}.c)
+  list(APPEND GOOD_LCM_GEN_HEADERS ${_gen}/good_msg_${t}.h)
+endforeach()
+add_custom_command(
+  OUTPUT ${GOOD_LCM_GEN_SOURCES} ${GOOD_LCM_GEN_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
+  COMMAND ${LCM_GEN} -c --c-no-pubsub --c-cpath ${_gen} --c-hpath ${_gen} ${GOOD_LCM_TYPES}
+  DEPENDS ${GOOD_LCM_TYPES}
+  COMMENT "lcm-gen -c --c-no-pubsub lcm/*.lcm")
+
+# The generated codec: plain C, only <lcm/lcm_coretypes.h>; not held to the project's warning set.
+add_library(good_lcm_types STATIC ${GOOD_LCM_GEN_SOURCES})
+target_include_directories(good_lcm_types PUBLIC ${_gen})
+target_include_directories(good_lcm_types SYSTEM PUBLIC ${LCM_INCLUDE_DIRS})
+target_compile_options(good_lcm_types PRIVATE -w)
+set_target_properties(good_lcm_types PROPERTIES C_EXTENSIONS ON POSITION_INDEPENDENT_CODE ON)
+
+good_stage(io_lcm SOURCES collector.c io_lcm.c DEPS good_lcm_types PkgConfig::LCM m)
+target_link_libraries(good_io_lcm PUBLIC good_pipeline PkgConfig::LCM PRIVATE good_lcm_types)

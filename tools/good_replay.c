@@ -1,0 +1,371 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * good-replay: the fusion over an LCM log (stable command line).
+ *
+ *   good-replay IN.lcmlog OUT.lcmlog [stage switches, as good-kitti] [--det3d NAME]
+ *               [--realtime] [--progress] [--timings] [--cameras N] [--window-us W] [--timeout-us T]
+ *               [--can-log FILE] [--can IFACE] [--can-fd] (CAN output of the objects, tools/can_out.h)
+ *
+ * Reads the log's events in order and gives each to the io_lcm binding with
+ * the event's timestamp as its receive time (so the frame assembly, timeouts
+ * included, is the same on every run), fuses every frame the collector
+ * emits, runs the tracker after the fuser (--no-track: off), and writes the
+ * objects (GOOD_OBJECTS) and diagnostics (GOOD_DIAG) to OUT, with the
+ * calibration events copied through. Deterministic: the same log gives the
+ * same output bytes; --timings adds the stage timings to the diagnostics
+ * (which then differ run to run). As fast as it can; --realtime paces the
+ * events at their recorded times. A throughput summary (frames per second,
+ * share of time in read, decode, fusion, encode + write) goes to stderr.
+ * --det3d NAME selects that detector's defaults, as in good-kitti.
+ */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime, nanosleep */
+#include <lcm/eventlog.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "good/good_lcm.h"
+#include "good/good_pipeline.h"
+#include "good/good_track.h"
+#include "can_out.h"
+#include "fuse_cli.h"
+
+static int64_t clock_us(void *ctx)
+{
+    struct timespec ts;
+    (void)ctx;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* Everything one replay owns (static storage: the states are large). */
+typedef struct replay {
+    fuse_cli_t opt;
+    can_out_t can;          /* --can-log FILE / --can IFACE: the final objects as CAN frames */
+    good_fuser_t fuser;
+    good_track_state_t tracker;
+    good_collector_config_t ccfg;
+    good_collector_t col;
+    good_lcm_io_t io;
+    void *fuser_ws, *col_ws;
+    uint32_t calib_seq;     /* the calibration the fuser was initialised with (0: none yet) */
+    bool timings;
+    lcm_eventlog_t *out;
+    /* totals */
+    uint64_t frames, objects, no_calib, fuse_errors, scans;
+    good_fuse_stats_t tot;   /* a few summed fields */
+    int64_t t_read, t_decode, t_fuse, t_track, t_encode;
+} replay_t;
+
+static replay_t g_r;
+
+static int put(replay_t *r, int64_t ts, const char *ch, const void *data, size_t len)
+{
+    lcm_eventlog_event_t ev;
+    memset(&ev, 0, sizeof ev);
+    ev.timestamp = ts;
+    ev.channellen = (int32_t)strlen(ch);
+    ev.channel = (char *)(uintptr_t)ch;
+    ev.datalen = (int32_t)len;
+    ev.data = (void *)(uintptr_t)data;
+    return lcm_eventlog_write_event(r->out, &ev) == 0 ? 0 : -1;
+}
+
+/* (Re)initialise the fuser and the tracker for a new calibration. */
+static int use_calib(replay_t *r, const good_calib_t *calib, uint32_t seq)
+{
+    good_status_t st;
+    size_t ws_bytes;
+    if (r->calib_seq != 0u) {
+        good_fuser_deinit(&r->fuser);
+    }
+    if ((st = good_fuser_init(&r->fuser, &r->opt.cfg, calib)) < 0) {
+        fprintf(stderr, "good-replay: good_fuser_init: %s\n", good_status_str(st));
+        return -1;
+    }
+    ws_bytes = good_fuser_workspace_bytes(&r->opt.cfg);
+    if (r->fuser_ws == NULL && ws_bytes > 0u && posix_memalign(&r->fuser_ws, 16, ws_bytes) != 0) {
+        r->fuser_ws = NULL;
+    }
+    if (r->fuser_ws == NULL || (st = good_fuser_set_workspace(&r->fuser, r->fuser_ws, ws_bytes)) < 0) {
+        fprintf(stderr, "good-replay: fuser workspace of %zu bytes refused\n", ws_bytes);
+        return -1;
+    }
+    if (r->opt.track && (st = good_track_init(&r->tracker, &r->opt.track_cfg)) < 0) {
+        fprintf(stderr, "good-replay: good_track_init: %s\n", good_status_str(st));
+        return -1;
+    }
+    r->ccfg.n_cameras = calib->n_cameras; /* the collector waits for the cameras of this calibration */
+    r->calib_seq = seq;
+    return 0;
+}
+
+/* One emitted frame: fuse, the post-fuser steps, encode, write. */
+static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_info_t *info, int64_t ts)
+{
+    static good_object_t fused[GOOD_MAX_OBJECTS];
+    static good_object_t tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
+    const good_object_t *objs = fused;
+    good_fuse_stats_t s;
+    good_lcm_diag_t d;
+    const void *data;
+    size_t n = 0, len;
+    int64_t t0, t1, t2, t3;
+    good_status_t st;
+    if (r->calib_seq == 0u) {
+        r->no_calib++; /* nothing to fuse with before the first calibration */
+        return 0;
+    }
+    t0 = clock_us(NULL);
+    st = good_fuser_step(&r->fuser, f, fused, GOOD_MAX_OBJECTS, &n, &s);
+    t1 = clock_us(NULL);
+    if (st < 0) {
+        r->fuse_errors++;
+        n = 0;
+        memset(&s, 0, sizeof s);
+    }
+    /* ---- post-fuser steps: the tracker (tracked boxes replace their detections); CAN output goes here ---- */
+    if (st >= 0 && r->opt.track) {
+        size_t nt = 0;
+        if (good_track_step(&r->tracker, f->t_us, fused, n, NULL, tracked, sizeof tracked / sizeof tracked[0], &nt,
+                            NULL) >= 0) {
+            objs = tracked;
+            n = nt;
+        }
+    }
+    if (st >= 0 && can_out_frame(&r->can, objs, n, f->t_us) < 0) {
+        return -1; /* the CAN log could not be written (a full bus queue is counted, not an error) */
+    }
+    t2 = clock_us(NULL);
+    if (good_lcm_io_encode_objects(&r->io, f->t_us, info->sweep_id, info->cameras_present, objs, n, &data, &len) < 0 ||
+        put(r, ts, r->io.cfg.ch_objects, data, len) != 0) {
+        return -1;
+    }
+    memset(&d, 0, sizeof d);
+    d.t_us = f->t_us;
+    d.sweep_id = info->sweep_id;
+    d.info = info;
+    d.stats = &s;
+    d.n_points = (uint32_t)f->n_points;
+    d.rx_gaps = -1;
+    if (r->timings) {
+        d.t_decode_us = good_lcm_io_take_decode_us(&r->io);
+        d.t_encode_us = clock_us(NULL) - t2;
+    }
+    if (good_lcm_io_encode_diag(&r->io, &d, &data, &len) < 0 || put(r, ts, r->io.cfg.ch_diag, data, len) != 0) {
+        return -1;
+    }
+    t3 = clock_us(NULL);
+    r->t_fuse += t1 - t0;
+    r->t_track += t2 - t1;
+    r->t_encode += t3 - t2;
+    r->frames++;
+    r->objects += n;
+    r->scans += f->n_points > 0u;
+    r->tot.n_in_3d += s.n_in_3d;
+    r->tot.n_in_2d += s.n_in_2d;
+    r->tot.n_matched += s.n_matched;
+    r->tot.n_deleted += s.n_deleted;
+    r->tot.n_cameras_missing += s.n_cameras_missing;
+    return 0;
+}
+
+static int drain(replay_t *r, int64_t now, bool flush, int64_t ts)
+{
+    good_frame_t f;
+    good_collector_info_t info;
+    bool ready = true;
+    while (ready) {
+        if (flush) {
+            (void)good_collector_flush(&r->col, &f, &info, &ready);
+        } else {
+            (void)good_collector_pop(&r->col, now, &f, &info, &ready);
+        }
+        if (ready && on_frame(r, &f, &info, ts) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static void usage(void)
+{
+    fputs("usage: good-replay IN.lcmlog OUT.lcmlog [--realtime] [--progress] [--timings] [--det3d NAME]\n"
+          "                   [--cameras N] [--window-us W] [--timeout-us T]\n", stderr);
+    fuse_cli_usage(stderr);
+    can_out_usage(stderr);
+}
+
+int main(int argc, char **argv)
+{
+    replay_t *r = &g_r;
+    const char *in_path = NULL, *out_path = NULL;
+    lcm_eventlog_t *in;
+    int i, realtime = 0, progress = 0, quiet;
+    long in_size = 0;
+    int64_t wall0, ts0 = 0, last_ts = 0, next_progress, t_start;
+    uint64_t n_events = 0;
+    good_status_t st;
+
+    fuse_cli_init(&r->opt, argc, argv);
+    can_out_init(&r->can);
+    good_collector_config_default(&r->ccfg);
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int k = fuse_cli_arg(&r->opt, argc, argv, &i);
+#define ARG(name) (strcmp(a, name) == 0 && v != NULL && (i++, 1))
+        if (k > 0) continue;
+        if (k < 0) { usage(); return 2; }
+        if ((k = can_out_arg(&r->can, argc, argv, &i)) != 0) {
+            if (k < 0) { usage(); return 2; }
+            continue;
+        }
+        if (strcmp(a, "--realtime") == 0) realtime = 1;
+        else if (strcmp(a, "--progress") == 0) progress = 1;
+        else if (strcmp(a, "--timings") == 0) r->timings = true;
+        else if (ARG("--det3d")) (void)v; /* defaults taken by fuse_cli_init */
+        else if (ARG("--cameras")) r->ccfg.n_cameras = (uint8_t)atoi(v);
+        else if (ARG("--window-us")) r->ccfg.window_us = atoll(v);
+        else if (ARG("--timeout-us")) r->ccfg.timeout_us = atoll(v);
+        else if (a[0] != '-' && in_path == NULL) in_path = a;
+        else if (a[0] != '-' && out_path == NULL) out_path = a;
+        else { fprintf(stderr, "good-replay: unknown or incomplete argument '%s'\n", a); usage(); return 2; }
+#undef ARG
+    }
+    quiet = r->opt.quiet;
+    if (in_path == NULL || out_path == NULL) {
+        usage();
+        return 2;
+    }
+    if (r->timings) {
+        r->opt.cfg.clock_us = clock_us;
+        r->io.clock_us = clock_us;
+    }
+    r->col_ws = malloc(good_collector_workspace_bytes(&r->ccfg) + 1u);
+    if (r->col_ws == NULL || (st = good_collector_init(&r->col, &r->ccfg, r->col_ws,
+                                                       good_collector_workspace_bytes(&r->ccfg))) < 0 ||
+        (st = good_lcm_io_init(&r->io, NULL, &r->col)) < 0) {
+        fprintf(stderr, "good-replay: bad collector settings\n");
+        return 2;
+    }
+    if (r->timings) {
+        r->io.clock_us = clock_us; /* io_init cleared it */
+    }
+    if (can_out_open(&r->can) < 0) {
+        return 1;
+    }
+    in = lcm_eventlog_create(in_path, "r");
+    if (in == NULL) {
+        perror(in_path);
+        return 1;
+    }
+    if (fseek(in->f, 0, SEEK_END) == 0) {
+        in_size = ftell(in->f);
+        fseek(in->f, 0, SEEK_SET);
+    }
+    r->out = lcm_eventlog_create(out_path, "w");
+    if (r->out == NULL) {
+        perror(out_path);
+        return 1;
+    }
+    progress = progress || (!quiet && isatty(2));
+    wall0 = t_start = clock_us(NULL);
+    next_progress = wall0 + 2000000;
+    for (;;) {
+        lcm_eventlog_event_t *ev;
+        uint32_t seq;
+        int64_t t0 = clock_us(NULL), t1;
+        ev = lcm_eventlog_read_next_event(in);
+        t1 = clock_us(NULL);
+        r->t_read += t1 - t0;
+        if (ev == NULL) {
+            break;
+        }
+        n_events++;
+        if (n_events == 1u) {
+            ts0 = ev->timestamp;
+        }
+        if (realtime) {
+            const int64_t due = wall0 + (ev->timestamp - ts0), now = clock_us(NULL);
+            if (due > now) {
+                struct timespec d;
+                d.tv_sec = (time_t)((due - now) / 1000000);
+                d.tv_nsec = (long)((due - now) % 1000000) * 1000L;
+                nanosleep(&d, NULL);
+            }
+        }
+        last_ts = ev->timestamp;
+        t0 = clock_us(NULL);
+        (void)good_lcm_io_ingest(&r->io, ev->channel, ev->data, (size_t)ev->datalen, ev->timestamp);
+        r->t_decode += clock_us(NULL) - t0;
+        if (strcmp(ev->channel, r->io.cfg.ch_calib) == 0) {
+            const good_calib_t *c = good_lcm_io_calib(&r->io, &seq);
+            if (c != NULL && seq != r->calib_seq && use_calib(r, c, seq) != 0) {
+                return 1;
+            }
+            if (put(r, ev->timestamp, ev->channel, ev->data, (size_t)ev->datalen) != 0) {
+                return 1;
+            }
+        }
+        if (drain(r, ev->timestamp, false, ev->timestamp) != 0) {
+            fprintf(stderr, "good-replay: write failed\n");
+            return 1;
+        }
+        lcm_eventlog_free_event(ev);
+        if (progress && clock_us(NULL) >= next_progress) {
+            const double s = (double)(clock_us(NULL) - t_start) * 1e-6;
+            fprintf(stderr, "good-replay: %llu frames, %.0f%% of the log, %.0f frames/s\n",
+                    (unsigned long long)r->frames, in_size > 0 ? 100.0 * (double)ftell(in->f) / (double)in_size : 0.0,
+                    (double)r->frames / s);
+            next_progress += 2000000;
+        }
+    }
+    if (drain(r, 0, true, last_ts) != 0) {
+        fprintf(stderr, "good-replay: write failed\n");
+        return 1;
+    }
+    lcm_eventlog_destroy(in);
+    lcm_eventlog_destroy(r->out);
+    {
+        const good_lcm_counters_t *c = good_collector_counters(&r->col);
+        const double wall_s = (double)(clock_us(NULL) - t_start) * 1e-6;
+        const double busy = (double)(r->t_read + r->t_decode + r->t_fuse + r->t_track + r->t_encode);
+        if (!quiet) {
+            fprintf(stderr,
+                    "good-replay: %llu events, %llu frames (%llu with points), %llu objects, %.3f s: %.0f frames/s\n"
+                    "  time: read %.1f%%  decode %.1f%%  fusion %.1f%%  track %.1f%%  encode+write %.1f%% "
+                    "(of %.3f s in these steps)\n"
+                    "  ingest: invalid %llu  unknown channel %llu  late %llu  duplicate %llu  out of order %llu  "
+                    "unmatched 2D %llu  overflow %llu  timeout %llu  cameras missing %llu  points incomplete %llu\n"
+                    "  frames before a calibration %llu, fuser errors %llu\n",
+                    (unsigned long long)n_events, (unsigned long long)r->frames, (unsigned long long)r->scans,
+                    (unsigned long long)r->objects, wall_s, wall_s > 0.0 ? (double)r->frames / wall_s : 0.0,
+                    busy > 0 ? 100.0 * (double)r->t_read / busy : 0.0,
+                    busy > 0 ? 100.0 * (double)r->t_decode / busy : 0.0,
+                    busy > 0 ? 100.0 * (double)r->t_fuse / busy : 0.0,
+                    busy > 0 ? 100.0 * (double)r->t_track / busy : 0.0,
+                    busy > 0 ? 100.0 * (double)r->t_encode / busy : 0.0, busy * 1e-6,
+                    (unsigned long long)c->drop_invalid, (unsigned long long)c->drop_unknown_channel,
+                    (unsigned long long)c->drop_late, (unsigned long long)c->drop_duplicate,
+                    (unsigned long long)c->n_out_of_order, (unsigned long long)c->drop_unmatched_2d,
+                    (unsigned long long)(c->drop_overflow + c->drop_points_orphan), (unsigned long long)c->n_timeout,
+                    (unsigned long long)c->n_cameras_missing, (unsigned long long)c->n_points_incomplete,
+                    (unsigned long long)r->no_calib, (unsigned long long)r->fuse_errors);
+        }
+    }
+    if (!quiet) {
+        can_out_print_stats(&r->can, stderr);
+    }
+    if (can_out_close(&r->can) < 0) {
+        return 1;
+    }
+    if (r->calib_seq != 0u) {
+        good_fuser_deinit(&r->fuser);
+    }
+    free(r->fuser_ws);
+    free(r->col_ws);
+    return r->fuse_errors == 0u ? 0 : 1;
+}

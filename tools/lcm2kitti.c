@@ -1,0 +1,145 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * lcm2kitti: the fused objects of an LCM log back to the KITTI tracking
+ * result format, as good-kitti writes it (stable command line).
+ *
+ *   lcm2kitti IN.lcmlog OUT.txt [--calib KITTI_CALIB.txt] [--objects FILE]
+ *
+ * Frame = the objects message's sweep id. Boxes go to camera coordinates with
+ * the log's calibration (GOOD_CALIB, camera 0), or, exactly as good-kitti
+ * does it, with a KITTI calibration file given by --calib (the log carries
+ * the transform in float). --objects writes the provenance lines of
+ * good-kitti's --objects.
+ */
+#include <lcm/eventlog.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "good/good.h"
+#include "good/good_geometry.h"
+#include "good/good_lcm.h"
+#include "good/good_pipeline.h"
+#include "kitti_io.h"
+
+static good_lcm_objects_t g_objs;
+static union {
+    int64_t a;
+    unsigned char b[GOOD_LCM_SCRATCH_BYTES];
+} g_scratch;
+static good_collector_config_t g_ccfg;
+static good_collector_t g_col;
+static good_lcm_io_t g_io;
+
+int main(int argc, char **argv)
+{
+    const char *in_path = NULL, *out_path = NULL, *calib_path = NULL, *objects_path = NULL;
+    kitti_calib_t kc;
+    int have_kc = 0, i;
+    lcm_eventlog_t *in;
+    FILE *out, *objects = NULL;
+    lcm_eventlog_event_t *ev;
+    unsigned long n_msgs = 0, n_lines = 0, n_bad = 0;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--calib") == 0 && v) calib_path = argv[++i];
+        else if (strcmp(a, "--objects") == 0 && v) objects_path = argv[++i];
+        else if (a[0] != '-' && !in_path) in_path = a;
+        else if (a[0] != '-' && !out_path) out_path = a;
+        else {
+            fprintf(stderr, "lcm2kitti: unknown argument '%s'\n", a);
+            return 2;
+        }
+    }
+    if (!in_path || !out_path) {
+        fputs("usage: lcm2kitti IN.lcmlog OUT.txt [--calib KITTI_CALIB.txt] [--objects FILE]\n", stderr);
+        return 2;
+    }
+    if (calib_path != NULL) {
+        if (kitti_read_calib(calib_path, &kc) != 0) return 1;
+        have_kc = 1;
+    }
+    good_collector_config_default(&g_ccfg);
+    g_ccfg.max_points = 0;
+    if (good_collector_init(&g_col, &g_ccfg, NULL, 0) < 0 || good_lcm_io_init(&g_io, NULL, &g_col) < 0) return 1;
+    in = lcm_eventlog_create(in_path, "r");
+    if (in == NULL) {
+        perror(in_path);
+        return 1;
+    }
+    out = fopen(out_path, "w");
+    if (out == NULL) {
+        perror(out_path);
+        return 1;
+    }
+    if (objects_path != NULL) {
+        objects = fopen(objects_path, "w");
+        if (objects == NULL) {
+            perror(objects_path);
+            return 1;
+        }
+        fputs("# frame provenance camera idx_3d idx_2d score_3d score_2d match_conf refine_status "
+              "(one line per result line, same order)\n", objects);
+    }
+    while ((ev = lcm_eventlog_read_next_event(in)) != NULL) {
+        if (strcmp(ev->channel, GOOD_LCM_CH_CALIB) == 0) {
+            (void)good_lcm_io_ingest(&g_io, ev->channel, ev->data, (size_t)ev->datalen, ev->timestamp);
+        } else if (strcmp(ev->channel, GOOD_LCM_CH_OBJECTS) == 0) {
+            const good_calib_t *cal = good_lcm_io_calib(&g_io, NULL);
+            float M[12];
+            size_t k;
+            if (good_lcm_decode_objects(ev->data, (size_t)ev->datalen, g_scratch.b, &g_objs) < 0) {
+                n_bad++;
+                lcm_eventlog_free_event(ev);
+                continue;
+            }
+            if (cal == NULL) {
+                fprintf(stderr, "lcm2kitti: objects before any calibration in %s\n", in_path);
+                return 1;
+            }
+            if (!have_kc) { /* camera 0 of the log: T_cam_lidar in double from its floats */
+                int r, c;
+                memset(&kc, 0, sizeof kc);
+                for (r = 0; r < 3; r++) {
+                    for (c = 0; c < 3; c++) kc.T_cam_lidar[4 * r + c] = (double)cal->cam[0].T_cam_lidar.R[3 * r + c];
+                    kc.T_cam_lidar[4 * r + 3] = (double)cal->cam[0].T_cam_lidar.t[r];
+                }
+            }
+            good_camera_matrix(&cal->cam[0], M);
+            n_msgs++;
+            for (k = 0; k < g_objs.n; k++) {
+                const good_object_t *o = &g_objs.obj[k];
+                kitti_cam_box_t cb;
+                good_box2d_t rr;
+                uint32_t fl = 0;
+                double alpha;
+                kitti_lidar_to_cam(&kc, &o->box, &cb);
+                if (good_project_box3d(M, 0.1f, &o->box, cal->cam[0].width_px, cal->cam[0].height_px, &rr, &fl) < 0 ||
+                    !(fl & GOOD_PROJ_IN_IMAGE)) {
+                    rr.u_min = rr.v_min = rr.u_max = rr.v_max = 0.0f;
+                }
+                alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
+                fprintf(out, "%lld %ld %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n",
+                        (long long)g_objs.sweep_id, o->track_id != 0 ? (long)o->track_id : -1L,
+                        kitti_class_name(o->box.class_id), alpha, (double)rr.u_min, (double)rr.v_min,
+                        (double)rr.u_max, (double)rr.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry,
+                        (double)o->box.score);
+                if (objects != NULL) {
+                    static const char *const prov[4] = {"refined", "kept", "added", "tracked"};
+                    fprintf(objects, "%lld %s %d %d %d %.6f %.6f %.6f %u\n", (long long)g_objs.sweep_id,
+                            prov[o->provenance & 3u], o->camera, o->idx_3d, o->idx_2d, (double)o->score_3d,
+                            (double)o->score_2d, (double)o->match_conf, o->refine_status);
+                }
+                n_lines++;
+            }
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(in);
+    fclose(out);
+    if (objects != NULL) fclose(objects);
+    fprintf(stderr, "lcm2kitti: %lu objects messages, %lu result lines, %lu bad messages\n", n_msgs, n_lines, n_bad);
+    return n_bad == 0 ? 0 : 1;
+}
