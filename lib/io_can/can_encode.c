@@ -1,0 +1,512 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Fused objects -> CAN / CAN FD messages per the project's DBC (plain C99: no I/O, no heap, part of the
+ * bare-metal build). The signal table comes from lib/io_can/gen_dbc.py, which also writes the DBC files.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "good/good_can.h"
+#include "good_core_internal.h"
+
+#include "can_layout.inc"
+
+#define N_CLASSIC_SIGS (sizeof good_can_classic_sigs / sizeof good_can_classic_sigs[0])
+#define N_FD_SIGS (sizeof good_can_fd_slot_sigs / sizeof good_can_fd_slot_sigs[0])
+#define N_KINDS 5u
+#define CLASS_OTHER 15
+
+GOOD_STATIC_ASSERT(GOOD_CAN_FD_SLOTS_PER_MSG == GOOD_CAN_FD_OBJECTS_PER_MSG, fd_slots);
+
+void good_can_config_default(good_can_config_t *cfg)
+{
+    if (cfg == NULL) return;
+    cfg->layout = (uint8_t)GOOD_CAN_LAYOUT_CLASSIC;
+    cfg->base_id = GOOD_CAN_DEFAULT_BASE_ID;
+    cfg->max_objects = GOOD_CAN_MAX_OBJECTS;
+    cfg->period_us = 0;
+}
+
+good_status_t good_can_enc_init(good_can_enc_t *st, const good_can_config_t *cfg)
+{
+    GOOD_ASSERT_OR_RETURN(st != NULL && cfg != NULL, GOOD_ERR_INVAL);
+    if (cfg->layout > (uint8_t)GOOD_CAN_LAYOUT_FD || cfg->base_id > 0x7FFu - 4u || cfg->max_objects < 1 ||
+        cfg->max_objects > GOOD_CAN_MAX_OBJECTS) {
+        return GOOD_ERR_INVAL;
+    }
+    memset(st, 0, sizeof *st);
+    st->cfg = *cfg;
+    return GOOD_OK;
+}
+
+void good_can_enc_note_dropped(good_can_enc_t *st)
+{
+    if (st != NULL) st->pending_status |= (uint8_t)GOOD_CAN_STATUS_PREV_DROPPED;
+}
+
+uint16_t good_can_data_id(unsigned kind)
+{
+    return (uint16_t)(GOOD_CAN_DATA_ID_BASE + kind);
+}
+
+/* CRC-8 SAE J1850 (poly 0x1D), one byte at a time */
+static const uint8_t k_crc8_table[256] = {
+    0x00u, 0x1Du, 0x3Au, 0x27u, 0x74u, 0x69u, 0x4Eu, 0x53u, 0xE8u, 0xF5u, 0xD2u, 0xCFu, 0x9Cu, 0x81u, 0xA6u, 0xBBu,
+    0xCDu, 0xD0u, 0xF7u, 0xEAu, 0xB9u, 0xA4u, 0x83u, 0x9Eu, 0x25u, 0x38u, 0x1Fu, 0x02u, 0x51u, 0x4Cu, 0x6Bu, 0x76u,
+    0x87u, 0x9Au, 0xBDu, 0xA0u, 0xF3u, 0xEEu, 0xC9u, 0xD4u, 0x6Fu, 0x72u, 0x55u, 0x48u, 0x1Bu, 0x06u, 0x21u, 0x3Cu,
+    0x4Au, 0x57u, 0x70u, 0x6Du, 0x3Eu, 0x23u, 0x04u, 0x19u, 0xA2u, 0xBFu, 0x98u, 0x85u, 0xD6u, 0xCBu, 0xECu, 0xF1u,
+    0x13u, 0x0Eu, 0x29u, 0x34u, 0x67u, 0x7Au, 0x5Du, 0x40u, 0xFBu, 0xE6u, 0xC1u, 0xDCu, 0x8Fu, 0x92u, 0xB5u, 0xA8u,
+    0xDEu, 0xC3u, 0xE4u, 0xF9u, 0xAAu, 0xB7u, 0x90u, 0x8Du, 0x36u, 0x2Bu, 0x0Cu, 0x11u, 0x42u, 0x5Fu, 0x78u, 0x65u,
+    0x94u, 0x89u, 0xAEu, 0xB3u, 0xE0u, 0xFDu, 0xDAu, 0xC7u, 0x7Cu, 0x61u, 0x46u, 0x5Bu, 0x08u, 0x15u, 0x32u, 0x2Fu,
+    0x59u, 0x44u, 0x63u, 0x7Eu, 0x2Du, 0x30u, 0x17u, 0x0Au, 0xB1u, 0xACu, 0x8Bu, 0x96u, 0xC5u, 0xD8u, 0xFFu, 0xE2u,
+    0x26u, 0x3Bu, 0x1Cu, 0x01u, 0x52u, 0x4Fu, 0x68u, 0x75u, 0xCEu, 0xD3u, 0xF4u, 0xE9u, 0xBAu, 0xA7u, 0x80u, 0x9Du,
+    0xEBu, 0xF6u, 0xD1u, 0xCCu, 0x9Fu, 0x82u, 0xA5u, 0xB8u, 0x03u, 0x1Eu, 0x39u, 0x24u, 0x77u, 0x6Au, 0x4Du, 0x50u,
+    0xA1u, 0xBCu, 0x9Bu, 0x86u, 0xD5u, 0xC8u, 0xEFu, 0xF2u, 0x49u, 0x54u, 0x73u, 0x6Eu, 0x3Du, 0x20u, 0x07u, 0x1Au,
+    0x6Cu, 0x71u, 0x56u, 0x4Bu, 0x18u, 0x05u, 0x22u, 0x3Fu, 0x84u, 0x99u, 0xBEu, 0xA3u, 0xF0u, 0xEDu, 0xCAu, 0xD7u,
+    0x35u, 0x28u, 0x0Fu, 0x12u, 0x41u, 0x5Cu, 0x7Bu, 0x66u, 0xDDu, 0xC0u, 0xE7u, 0xFAu, 0xA9u, 0xB4u, 0x93u, 0x8Eu,
+    0xF8u, 0xE5u, 0xC2u, 0xDFu, 0x8Cu, 0x91u, 0xB6u, 0xABu, 0x10u, 0x0Du, 0x2Au, 0x37u, 0x64u, 0x79u, 0x5Eu, 0x43u,
+    0xB2u, 0xAFu, 0x88u, 0x95u, 0xC6u, 0xDBu, 0xFCu, 0xE1u, 0x5Au, 0x47u, 0x60u, 0x7Du, 0x2Eu, 0x33u, 0x14u, 0x09u,
+    0x7Fu, 0x62u, 0x45u, 0x58u, 0x0Bu, 0x16u, 0x31u, 0x2Cu, 0x97u, 0x8Au, 0xADu, 0xB0u, 0xE3u, 0xFEu, 0xD9u, 0xC4u,
+};
+
+uint8_t good_can_crc8(uint16_t data_id, const uint8_t *data, size_t n)
+{
+    uint8_t crc = 0xFFu;
+    size_t i;
+    crc = k_crc8_table[crc ^ (uint8_t)(data_id & 0xFFu)];
+    crc = k_crc8_table[crc ^ (uint8_t)(data_id >> 8)];
+    for (i = 0; i < n; i++) crc = k_crc8_table[crc ^ data[i]];
+    return (uint8_t)(crc ^ 0xFFu);
+}
+
+/* Intel (little-endian) bit order: bit b of the message is bit (b % 8) of byte b / 8. */
+static void put_bits(uint8_t *d, unsigned start, unsigned bits, uint32_t v)
+{
+    while (bits > 0u) {
+        unsigned byte = start >> 3, sh = start & 7u;
+        unsigned n = 8u - sh < bits ? 8u - sh : bits;
+        uint32_t mask = (1u << n) - 1u;
+        d[byte] = (uint8_t)(d[byte] | (uint8_t)((v & mask) << sh));
+        v >>= n;
+        start += n;
+        bits -= n;
+    }
+}
+
+static uint32_t get_bits(const uint8_t *d, unsigned start, unsigned bits)
+{
+    uint32_t v = 0;
+    unsigned got = 0;
+    while (got < bits) {
+        unsigned byte = start >> 3, sh = start & 7u;
+        unsigned n = 8u - sh < bits - got ? 8u - sh : bits - got;
+        v |= (uint32_t)((d[byte] >> sh) & ((1u << n) - 1u)) << got;
+        got += n;
+        start += n;
+    }
+    return v;
+}
+
+typedef struct enc_flags {
+    bool clamped;
+    uint32_t n_clamped;
+    uint32_t n_invalid;
+} enc_flags_t;
+
+/* Physical value -> raw of a scaled signal: round to the nearest step, clamp to [0, 2^bits - 2] and flag,
+ * NaN -> the invalid value 2^bits - 1. */
+static uint32_t phys_to_raw(float v, const good_can_sig_t *s, enc_flags_t *fl)
+{
+    uint32_t max_valid = (1u << s->bits) - 2u;
+    double r;
+    if (isnan(v)) {
+        fl->n_invalid++;
+        return max_valid + 1u;
+    }
+    /* in double: a 16-bit raw leaves a float only 8 bits of fraction, so float rounding could miss the
+     * nearest step by up to 0.004 steps; double keeps the error within half a step to ~1e-9 */
+    r = floor(((double)v - s->offset) / s->factor + 0.5);
+    if (r < 0.0) {
+        fl->clamped = true;
+        fl->n_clamped++;
+        return 0;
+    }
+    if (r > (double)max_valid) {
+        fl->clamped = true;
+        fl->n_clamped++;
+        return max_valid;
+    }
+    return (uint32_t)r;
+}
+
+static float field_value(const good_object_t *o, unsigned f)
+{
+    switch (f) {
+    case GOOD_CAN_F_X: return o->box.center[0];
+    case GOOD_CAN_F_Y: return o->box.center[1];
+    case GOOD_CAN_F_Z: return o->box.center[2];
+    case GOOD_CAN_F_LENGTH: return o->box.size_m[0];
+    case GOOD_CAN_F_WIDTH: return o->box.size_m[1];
+    case GOOD_CAN_F_HEIGHT: return o->box.size_m[2];
+    case GOOD_CAN_F_YAW: return o->box.yaw;
+    case GOOD_CAN_F_SCORE: return o->box.score;
+    /* velocity comes from the tracker: not available (invalid) for an untracked object */
+    case GOOD_CAN_F_VX: return o->track_id != 0u ? o->velocity[0] : NAN;
+    case GOOD_CAN_F_VY: return o->track_id != 0u ? o->velocity[1] : NAN;
+    default: return NAN;
+    }
+}
+
+static uint32_t raw_field(const good_object_t *o, unsigned f, uint32_t index, enc_flags_t *fl)
+{
+    switch (f) {
+    case GOOD_CAN_F_INDEX: return index;
+    case GOOD_CAN_F_CLASS:
+        if (o->box.class_id < 0 || o->box.class_id >= CLASS_OTHER) {
+            fl->clamped = true;
+            fl->n_clamped++;
+            return CLASS_OTHER;
+        }
+        return (uint32_t)o->box.class_id;
+    case GOOD_CAN_F_PROV:
+        if (o->provenance > 3u) {
+            fl->clamped = true;
+            fl->n_clamped++;
+            return 3u;
+        }
+        return o->provenance;
+    case GOOD_CAN_F_TRACK_ID: /* an identifier, not a value: above 65535 it continues at 1 (0 = none) */
+        return o->track_id <= 0xFFFFu ? o->track_id : ((o->track_id - 1u) % 0xFFFFu) + 1u;
+    default: return 0;
+    }
+}
+
+static bool is_raw_field(unsigned f)
+{
+    return f == GOOD_CAN_F_INDEX || f == GOOD_CAN_F_CLASS || f == GOOD_CAN_F_PROV || f == GOOD_CAN_F_CLAMPED ||
+           f == GOOD_CAN_F_TRACK_ID;
+}
+
+/* Encode the fields of object o found in table[] (kind filter; bit offset base) into d. The clamp
+ * flag is written after the other fields, so it covers every value of the object in this table. */
+static void encode_object(const good_object_t *o, uint32_t index, const good_can_sig_t *table, size_t n_sigs,
+                          unsigned kind, unsigned base_bit, uint8_t *d, enc_flags_t *fl)
+{
+    size_t i;
+    const good_can_sig_t *clamp_sig = NULL;
+    for (i = 0; i < n_sigs; i++) {
+        const good_can_sig_t *s = &table[i];
+        uint32_t raw;
+        if (s->kind != kind) continue;
+        if (s->field == GOOD_CAN_F_CLAMPED) {
+            clamp_sig = s;
+            continue;
+        }
+        if (is_raw_field(s->field)) {
+            raw = raw_field(o, s->field, index, fl);
+        } else if ((s->field == GOOD_CAN_F_VX || s->field == GOOD_CAN_F_VY) && o->track_id == 0u) {
+            raw = (1u << s->bits) - 1u; /* not available: not a NaN of the input */
+        } else {
+            raw = phys_to_raw(field_value(o, s->field), s, fl);
+        }
+        put_bits(d, base_bit + s->start, s->bits, raw);
+    }
+    if (clamp_sig != NULL && fl->clamped) put_bits(d, base_bit + clamp_sig->start, 1u, 1u);
+}
+
+static void seal(good_can_enc_t *st, good_can_msg_t *m, unsigned kind)
+{
+    put_bits(m->data, 8u, 4u, st->counter[kind]);
+    st->counter[kind] = (uint8_t)((st->counter[kind] + 1u) & 0xFu);
+    m->data[0] = good_can_crc8(good_can_data_id(kind), m->data + 1, (size_t)m->len - 1u);
+}
+
+static good_can_msg_t *new_msg(good_can_frame_t *out, uint32_t id, uint8_t len)
+{
+    good_can_msg_t *m = &out->msg[out->n_msgs++];
+    m->id = id;
+    m->len = len;
+    memset(m->data, 0, sizeof m->data);
+    return m;
+}
+
+/* Indices of the k highest scores (ties: lower index), in input order. NaN scores rank lowest. */
+static void select_top(good_can_enc_t *st, const good_object_t *objs, size_t n, uint16_t k, uint16_t *out)
+{
+    uint16_t m = 0, i;
+    size_t j;
+    for (j = 0; j < n; j++) {
+        float s = objs[j].box.score;
+        uint16_t pos;
+        if (isnan(s)) s = -INFINITY;
+        /* insertion into st->sel, kept sorted by score descending */
+        pos = m;
+        while (pos > 0) {
+            float t = objs[st->sel[pos - 1]].box.score;
+            if (isnan(t)) t = -INFINITY;
+            if (t >= s) break;
+            pos--;
+        }
+        if (pos >= k) continue;
+        if (m < k) m++;
+        for (i = (uint16_t)(m - 1u); i > pos; i--) st->sel[i] = st->sel[i - 1u];
+        st->sel[pos] = (uint16_t)j;
+    }
+    /* back to input order (insertion sort of k <= 255 indices) */
+    for (i = 0; i < m; i++) {
+        uint16_t v = st->sel[i], p = i;
+        while (p > 0 && out[p - 1u] > v) {
+            out[p] = out[p - 1u];
+            p--;
+        }
+        out[p] = v;
+    }
+}
+
+good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_object_t *objs, size_t n,
+                                good_can_frame_t *out)
+{
+    good_can_msg_t *h;
+    enc_flags_t frame_fl;
+    uint16_t n_obj, k;
+    uint32_t base;
+    bool fd;
+    good_status_t ret = GOOD_OK;
+    uint64_t t_ms;
+
+    GOOD_ASSERT_OR_RETURN(st != NULL && out != NULL && (objs != NULL || n == 0), GOOD_ERR_INVAL);
+    GOOD_ASSERT_OR_RETURN(st->cfg.max_objects >= 1, GOOD_ERR_STATE);
+    fd = st->cfg.layout == (uint8_t)GOOD_CAN_LAYOUT_FD;
+    base = st->cfg.base_id;
+    out->n_msgs = 0;
+    out->n_objects = 0;
+    out->status = 0;
+    out->fd = fd;
+    if (st->have_last && st->cfg.period_us > 0 && t_us - st->last_t_us < (int64_t)st->cfg.period_us &&
+        t_us >= st->last_t_us) {
+        st->stats.frames_skipped++;
+        return GOOD_OK;
+    }
+    st->have_last = true;
+    st->last_t_us = t_us;
+
+    if (n > st->cfg.max_objects) {
+        n_obj = st->cfg.max_objects;
+        select_top(st, objs, n, n_obj, out->src);
+        out->status |= (uint8_t)GOOD_CAN_STATUS_TRUNCATED;
+        st->stats.frames_truncated++;
+        st->stats.objects_truncated += (uint32_t)(n - n_obj);
+        ret = GOOD_NOTE_TRUNCATED;
+    } else {
+        n_obj = (uint16_t)n;
+        for (k = 0; k < n_obj; k++) out->src[k] = k;
+    }
+    out->n_objects = n_obj;
+
+    h = new_msg(out, base + GOOD_CAN_ID_HEADER, 8u);
+    memset(&frame_fl, 0, sizeof frame_fl);
+    if (fd) {
+        for (k = 0; k < n_obj; k = (uint16_t)(k + GOOD_CAN_FD_OBJECTS_PER_MSG)) {
+            good_can_msg_t *m = new_msg(out, base + GOOD_CAN_ID_OBJECTS_FD, 64u);
+            unsigned s, left = (unsigned)n_obj - (unsigned)k;
+            unsigned slots = left < GOOD_CAN_FD_OBJECTS_PER_MSG ? left : GOOD_CAN_FD_OBJECTS_PER_MSG;
+            put_bits(m->data, 12u, 4u, slots);
+            for (s = 0; s < GOOD_CAN_FD_OBJECTS_PER_MSG; s++) {
+                unsigned bb = GOOD_CAN_FD_SLOT0 + s * GOOD_CAN_FD_SLOT_BITS;
+                if (s < slots) {
+                    enc_flags_t fl;
+                    memset(&fl, 0, sizeof fl);
+                    encode_object(&objs[out->src[k + s]], (uint32_t)(k + s), good_can_fd_slot_sigs, N_FD_SIGS, 4u, bb,
+                                  m->data, &fl);
+                    frame_fl.clamped = frame_fl.clamped || fl.clamped;
+                    frame_fl.n_clamped += fl.n_clamped;
+                    frame_fl.n_invalid += fl.n_invalid;
+                } else { /* empty slot: every bit set (ObjIndex 255, values invalid) */
+                    unsigned b;
+                    for (b = 0; b < GOOD_CAN_FD_SLOT_BITS; b += 8u) put_bits(m->data, bb + b, 8u, 0xFFu);
+                }
+            }
+            seal(st, m, GOOD_CAN_ID_OBJECTS_FD);
+        }
+    } else {
+        for (k = 0; k < n_obj; k++) {
+            const good_object_t *o = &objs[out->src[k]];
+            good_can_msg_t *m[3];
+            enc_flags_t fl;
+            unsigned kind;
+            memset(&fl, 0, sizeof fl);
+            for (kind = 1u; kind <= 3u; kind++) {
+                m[kind - 1u] = new_msg(out, base + kind, 8u);
+            }
+            /* A and C first, B (which holds the object's clamp flag) last */
+            encode_object(o, k, good_can_classic_sigs, N_CLASSIC_SIGS, 1u, 0u, m[0]->data, &fl);
+            encode_object(o, k, good_can_classic_sigs, N_CLASSIC_SIGS, 3u, 0u, m[2]->data, &fl);
+            encode_object(o, k, good_can_classic_sigs, N_CLASSIC_SIGS, 2u, 0u, m[1]->data, &fl);
+            for (kind = 1u; kind <= 3u; kind++) seal(st, m[kind - 1u], kind);
+            frame_fl.clamped = frame_fl.clamped || fl.clamped;
+            frame_fl.n_clamped += fl.n_clamped;
+            frame_fl.n_invalid += fl.n_invalid;
+        }
+    }
+    if (frame_fl.clamped) out->status |= (uint8_t)GOOD_CAN_STATUS_CLAMPED;
+    if (frame_fl.n_invalid > 0) out->status |= (uint8_t)GOOD_CAN_STATUS_INVALID;
+    out->status |= st->pending_status;
+    st->pending_status = 0;
+    st->stats.values_clamped += frame_fl.n_clamped;
+    st->stats.values_invalid += frame_fl.n_invalid;
+    st->stats.objects += n_obj;
+    st->stats.frames++;
+
+    t_ms = t_us > 0 ? (uint64_t)t_us / 1000u : 0u;
+    put_bits(h->data, 12u, 4u, out->status);
+    put_bits(h->data, 16u, 8u, n_obj);
+    put_bits(h->data, 24u, 8u, st->frame_counter);
+    put_bits(h->data, 32u, 32u, (uint32_t)(t_ms & 0xFFFFFFFFu));
+    st->frame_counter = (uint8_t)(st->frame_counter + 1u);
+    seal(st, h, GOOD_CAN_ID_HEADER);
+    return ret;
+}
+
+good_status_t good_can_decode(const good_can_config_t *cfg, const good_can_msg_t *m, good_can_decoded_t *out)
+{
+    unsigned kind, i, s, f;
+    bool fd;
+    GOOD_ASSERT_OR_RETURN(cfg != NULL && m != NULL && out != NULL, GOOD_ERR_INVAL);
+    fd = cfg->layout == (uint8_t)GOOD_CAN_LAYOUT_FD;
+    memset(out, 0, sizeof *out);
+    for (s = 0; s < GOOD_CAN_FD_OBJECTS_PER_MSG; s++) {
+        for (f = 0; f < GOOD_CAN_F_COUNT; f++) out->v[s][f] = NAN;
+    }
+    if (m->id < cfg->base_id || m->id > cfg->base_id + 4u) return GOOD_ERR_RANGE;
+    kind = m->id - cfg->base_id;
+    if ((fd && kind >= 1u && kind <= 3u) || (!fd && kind == 4u)) return GOOD_ERR_RANGE;
+    if (m->len != (kind == 4u ? 64u : 8u)) return GOOD_ERR_RANGE;
+    out->kind = (uint8_t)kind;
+    out->crc_ok = good_can_crc8(good_can_data_id(kind), m->data + 1, (size_t)m->len - 1u) == m->data[0];
+    out->counter = (uint8_t)get_bits(m->data, 8u, 4u);
+    if (!out->crc_ok) return GOOD_OK; /* corrupted: no value is trusted */
+    if (kind == 0u) {
+        out->status = (uint8_t)get_bits(m->data, 12u, 4u);
+        out->object_count = (uint8_t)get_bits(m->data, 16u, 8u);
+        out->frame_counter = (uint8_t)get_bits(m->data, 24u, 8u);
+        out->time_ms = get_bits(m->data, 32u, 32u);
+        return GOOD_OK;
+    }
+    {
+        const good_can_sig_t *table = kind == 4u ? good_can_fd_slot_sigs : good_can_classic_sigs;
+        size_t n_sigs = kind == 4u ? N_FD_SIGS : N_CLASSIC_SIGS;
+        unsigned n_slots = kind == 4u ? get_bits(m->data, 12u, 4u) : 1u;
+        if (n_slots > GOOD_CAN_FD_OBJECTS_PER_MSG) return GOOD_ERR_RANGE;
+        out->n_objects = (uint8_t)n_slots;
+        for (s = 0; s < n_slots; s++) {
+            unsigned bb = kind == 4u ? GOOD_CAN_FD_SLOT0 + s * GOOD_CAN_FD_SLOT_BITS : 0u;
+            for (i = 0; i < n_sigs; i++) {
+                const good_can_sig_t *sg = &table[i];
+                uint32_t raw;
+                if (sg->kind != kind) continue;
+                raw = get_bits(m->data, bb + sg->start, sg->bits);
+                if (is_raw_field(sg->field)) {
+                    out->v[s][sg->field] = (float)raw;
+                } else if (raw != (1u << sg->bits) - 1u) {
+                    out->v[s][sg->field] = (float)((double)raw * sg->factor + sg->offset);
+                }
+            }
+        }
+    }
+    return GOOD_OK;
+}
+
+/* ---- candump log lines (no stdio: the bare-metal build has this too) ---- */
+
+static size_t put_u64(char *p, uint64_t v, int min_digits)
+{
+    char tmp[24];
+    int n = 0;
+    size_t k = 0;
+    do {
+        tmp[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v > 0u || n < min_digits);
+    while (n > 0) p[k++] = tmp[--n];
+    return k;
+}
+
+good_status_t good_can_log_line(const good_can_msg_t *m, bool fd, int64_t t_us, const char *iface, char *buf,
+                                size_t cap, size_t *len)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    char line[200];
+    size_t k = 0, i, nl;
+    uint64_t t = t_us > 0 ? (uint64_t)t_us : 0u;
+    GOOD_ASSERT_OR_RETURN(m != NULL && iface != NULL && buf != NULL && len != NULL, GOOD_ERR_INVAL);
+    nl = strlen(iface);
+    if (nl < 1u || nl > 15u || m->len > 64u || (!fd && m->len > 8u)) return GOOD_ERR_INVAL;
+    line[k++] = '(';
+    k += put_u64(line + k, t / 1000000u, 10);
+    line[k++] = '.';
+    k += put_u64(line + k, t % 1000000u, 6);
+    line[k++] = ')';
+    line[k++] = ' ';
+    memcpy(line + k, iface, nl);
+    k += nl;
+    line[k++] = ' ';
+    line[k++] = hex[(m->id >> 8) & 0x7u];
+    line[k++] = hex[(m->id >> 4) & 0xFu];
+    line[k++] = hex[m->id & 0xFu];
+    line[k++] = '#';
+    if (fd) {
+        line[k++] = '#';
+        line[k++] = '1'; /* CANFD_BRS */
+    }
+    for (i = 0; i < m->len; i++) {
+        line[k++] = hex[m->data[i] >> 4];
+        line[k++] = hex[m->data[i] & 0xFu];
+    }
+    line[k++] = '\n';
+    if (k + 1u > cap) return GOOD_ERR_CAPACITY;
+    memcpy(buf, line, k);
+    buf[k] = '\0';
+    *len = k;
+    return GOOD_OK;
+}
+
+/* ---- bus time from the layout ---- */
+
+static uint32_t classic_bits(uint32_t len, bool worst)
+{
+    /* SOF, 11-bit id, RTR, IDE, r0, DLC 4, CRC 15, CRC delimiter, ACK, ACK delimiter, EOF 7, IFS 3 = 47 */
+    uint32_t b = 47u + 8u * len;
+    if (worst) b += (34u + 8u * len - 1u) / 4u;
+    return b;
+}
+
+void good_can_frame_bits(const good_can_config_t *cfg, size_t n_objects, bool worst_stuff, uint32_t *bits_nominal,
+                         uint32_t *bits_data)
+{
+    uint32_t nom = 0, dat = 0;
+    size_t n = cfg != NULL && n_objects > cfg->max_objects ? cfg->max_objects : n_objects;
+    if (cfg == NULL || bits_nominal == NULL || bits_data == NULL) return;
+    if (cfg->layout == (uint8_t)GOOD_CAN_LAYOUT_FD) {
+        size_t n_msgs = (n + GOOD_CAN_FD_OBJECTS_PER_MSG - 1u) / GOOD_CAN_FD_OBJECTS_PER_MSG, i;
+        for (i = 0; i < 1u + n_msgs; i++) {
+            uint32_t len = i == 0 ? 8u : 64u;
+            uint32_t crc = len <= 16u ? 17u : 21u;
+            /* nominal: SOF, 11-bit id, RRS, IDE, FDF, res, BRS (17) + CRC delimiter, ACK slot, ACK delimiter,
+             * EOF 7, IFS 3 (13) */
+            uint32_t arb = 17u, d;
+            /* data: ESI, DLC 4, data, stuff count 4 (incl. parity), CRC, fixed stuff bits (one per 4 bits of
+             * stuff count + CRC) */
+            d = 1u + 4u + 8u * len + 4u + crc + (4u + crc + 3u) / 4u;
+            if (worst_stuff) {
+                arb += (17u - 1u) / 4u;
+                d += (5u + 8u * len) / 4u;
+            }
+            nom += arb + 13u;
+            dat += d;
+        }
+    } else {
+        nom = (uint32_t)(1u + GOOD_CAN_CLASSIC_MSGS_PER_OBJECT * n) * classic_bits(8u, worst_stuff);
+    }
+    *bits_nominal = nom;
+    *bits_data = dat;
+}
