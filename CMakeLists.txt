@@ -92,8 +92,13 @@ if(GOOD_TOP_LEVEL AND NOT GOOD_MINIMAL)
   install(DIRECTORY include/good DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   # The static libraries, and the static NLopt whose allocator is routed to
   # the refine arena (installed as libgood_nlopt.a; goodConfig.cmake imports it).
-  install(TARGETS good_core good_match good_ground good_refine good_pipeline good EXPORT goodTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  # (io_lcm is not installed: it needs LCM's pkg-config target in the consumer; use it from the tree)
+  set(GOOD_INSTALL_TARGETS good_core good_match good_ground good_track good_refine good_add good_pipeline good_can
+      good)
+  if(TARGET good_can_socket)
+    list(APPEND GOOD_INSTALL_TARGETS good_can_socket)
+  endif()
+  install(TARGETS ${GOOD_INSTALL_TARGETS} EXPORT goodTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES ${GOOD_NLOPT_LIBRARY} DESTINATION ${CMAKE_INSTALL_LIBDIR} RENAME libgood_nlopt.a)
   install(EXPORT goodTargets NAMESPACE good:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
   configure_package_config_file(cmake/goodConfig.cmake.in

@@ -43,8 +43,20 @@ good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;n
 good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
 
 good_add_test(test_ground SOURCES test_ground.c LIBS good::ground LABELS "unit;nomalloc")
+good_add_test(test_add SOURCES test_add.c LIBS good::add good::pipeline LABELS "unit;nomalloc")
+# the tracker built with UNIT_TESTING (GOOD_ASSERT is mock_assert), its private header visible
+add_library(good_track_ut STATIC ${PROJECT_SOURCE_DIR}/lib/track/track.c)
+target_include_directories(good_track_ut PUBLIC ${PROJECT_SOURCE_DIR}/lib/track PRIVATE ${PROJECT_SOURCE_DIR}/lib/core)
+target_compile_definitions(good_track_ut PRIVATE UNIT_TESTING)
+target_link_libraries(good_track_ut PUBLIC good_core_ut)
+good_target_warnings(good_track_ut)
+good_add_test(test_track SOURCES test_track.c LIBS good_track_ut LABELS "unit;nomalloc")
 good_add_test(test_user_config SOURCES test_user_config.c LIBS good_core_usercfg LABELS unit)
 good_add_test(test_kitti_io SOURCES test_kitti_io.c LIBS good_kitti_io LABELS unit)
+# CAN output: encoder + the SocketCAN write / read code over a socketpair (Linux)
+if(TARGET good_can_socket)
+  good_add_test(test_can SOURCES test_can.c LIBS good::can_socket LABELS "unit;nomalloc")
+endif()
 
 # real data (../shared/data): skipped with a message where it is absent, failing in CI (CI=true)
 set(GOOD_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared real data")
@@ -53,6 +65,13 @@ target_link_libraries(test_kitti_nomalloc PRIVATE good::pipeline good_kitti_io g
 good_target_warnings(test_kitti_nomalloc)
 add_test(NAME test_kitti_nomalloc COMMAND test_kitti_nomalloc ${GOOD_SHARED_DATA})
 set_tests_properties(test_kitti_nomalloc PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc")
+
+# the tracker over real sequence 0001 (every PointRCNN box), zero heap calls
+add_executable(test_track_kitti test_track_kitti.c)
+target_link_libraries(test_track_kitti PRIVATE good::track good_kitti_io good_test_support good::cmocka m)
+good_target_warnings(test_track_kitti)
+add_test(NAME test_track_kitti COMMAND test_track_kitti ${GOOD_SHARED_DATA})
+set_tests_properties(test_track_kitti PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc")
 
 # the quick start runs (under qemu too when cross-compiling)
 add_test(NAME example_quickstart COMMAND good-quickstart)
@@ -84,6 +103,13 @@ if(NOT CMAKE_CROSSCOMPILING)
                      ${GOOD_SHARED_DATA})
     set_tests_properties(kitti_fusion_vs_baseline PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 600)
   endif()
+  if(NOT GOOD_SANITIZE)
+    # the tracker on real data: ids, HOTA against the AB3DMOT-equivalent (TrackEval), AP not below no-tracker
+    add_test(NAME kitti_track_vs_ab3dmot
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kitti_track_eval.py --check
+                     --good-kitti $<TARGET_FILE:good-kitti> --data ${GOOD_SHARED_DATA})
+    set_tests_properties(kitti_track_vs_ab3dmot PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
+  endif()
   add_test(NAME multicam_nuscenes
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_multicam.py $<TARGET_FILE:good-multicam>
                    ${GOOD_SHARED_DATA})
@@ -97,6 +123,13 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval_ground.py $<TARGET_FILE:good-ground>
                    --data ${GOOD_SHARED_DATA} --check)
   set_tests_properties(ground_vs_gt PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
+  if(TARGET good-kitti)
+    # the add stage on the frames with LiDAR: recall up, AP not down, depth error of the hits
+    add_test(NAME add_vs_gt
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval_add.py $<TARGET_FILE:good-kitti>
+                     --data ${GOOD_SHARED_DATA} --check)
+    set_tests_properties(add_vs_gt PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
+  endif()
   add_test(NAME memory_doc
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
                    $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)
@@ -127,3 +160,71 @@ target_link_libraries(test_nlopt_arena_control PRIVATE NLopt::nlopt good_test_su
 good_target_warnings(test_nlopt_arena_control)
 add_test(NAME test_nlopt_arena_control COMMAND test_nlopt_arena_control)
 set_tests_properties(test_nlopt_arena_control PROPERTIES LABELS "unit;nomalloc")
+
+# ---- LCM in and out (issue 6)
+if(GOOD_WITH_LCM AND TARGET good_io_lcm)
+  good_add_test(test_lcm SOURCES test_lcm.c LIBS good::io_lcm LABELS unit)
+  set_tests_properties(test_lcm PROPERTIES TIMEOUT 60) # its file:// case starts a thread in LCM
+  good_add_test(test_lcm_nomalloc SOURCES test_lcm_nomalloc.c LIBS good::io_lcm LABELS "unit;nomalloc")
+  # the node with the heap counter around each loop iteration (LCM's own calls included)
+  add_executable(good-node-heapcheck ${PROJECT_SOURCE_DIR}/examples/node.c)
+  target_compile_definitions(good-node-heapcheck PRIVATE GOOD_NODE_HEAP_GUARD)
+  target_link_libraries(good-node-heapcheck PRIVATE good::good good::io_lcm good_test_support)
+  good_target_warnings(good-node-heapcheck)
+  if(NOT CMAKE_CROSSCOMPILING)
+    # kitti2lcm + good-replay + lcm2kitti == good-kitti on sequence 0001 (with its 31 scans), and
+    # replay is deterministic
+    add_test(NAME lcm_replay_vs_kitti
+             COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_lcm_replay.py ${PROJECT_BINARY_DIR}
+                     ${GOOD_SHARED_DATA})
+    set_tests_properties(lcm_replay_vs_kitti PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 120)
+    # the node over udpm:// in its own network namespace (root)
+    add_test(NAME lcm_node_udpm
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_lcm_node.sh ${PROJECT_BINARY_DIR} ${GOOD_SHARED_DATA})
+    set_tests_properties(lcm_node_udpm PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc" TIMEOUT 120
+                         RUN_SERIAL TRUE)
+  elseif(EXISTS "${PROJECT_SOURCE_DIR}/.venv/bin/python")
+    # the cross-built tools under the emulator, on a short sequence (0003, 144 frames)
+    string(REPLACE ";" "|" _emu "${CMAKE_CROSSCOMPILING_EMULATOR}")
+    add_test(NAME lcm_replay_vs_kitti
+             COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/check_lcm_replay.py
+                     ${PROJECT_BINARY_DIR} ${GOOD_SHARED_DATA} --seq 0003)
+    set_tests_properties(lcm_replay_vs_kitti PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300
+                         ENVIRONMENT "GOOD_EMULATOR=${_emu}")
+  endif()
+endif()
+# ---- end LCM (issue 6)
+
+# ---- CAN output (issue 7): the DBC files, the bus load, cantools + python-can, the VM round trip
+if(TARGET good_can)
+  add_test(NAME can_dbc_generated COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/lib/io_can/gen_dbc.py --check)
+  set_tests_properties(can_dbc_generated PROPERTIES LABELS unit)
+endif()
+if(TARGET good-bench-can AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME can_busload_from_dbc
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_can_busload.py $<TARGET_FILE:good-bench-can>)
+  set_tests_properties(can_busload_from_dbc PROPERTIES LABELS unit)
+endif()
+if(TARGET good-kitti AND NOT CMAKE_CROSSCOMPILING)
+  # every decoded value of a whole sequence equals the fused object within its scaling step
+  add_test(NAME can_dbc_cantools
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_can_dbc.py $<TARGET_FILE:good-kitti>
+                   ${GOOD_SHARED_DATA})
+  set_tests_properties(can_dbc_cantools PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
+  add_test(NAME can_dbc_cantools_truncated
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_can_dbc.py $<TARGET_FILE:good-kitti>
+                   ${GOOD_SHARED_DATA} --max-objects 5)
+  set_tests_properties(can_dbc_cantools_truncated PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
+endif()
+if(TARGET good_can_socket AND NOT CMAKE_CROSSCOMPILING)
+  # the sender inside the VM: statically linked, the library's SocketCAN writer
+  add_executable(can_vm_node can_vm/node.c)
+  target_link_libraries(can_vm_node PRIVATE good::can_socket m)
+  target_link_options(can_vm_node PRIVATE -static)
+  good_target_warnings(can_vm_node)
+  add_test(NAME can_vm_roundtrip
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_vm/run.sh ${PROJECT_BINARY_DIR} $<TARGET_FILE:can_vm_node>
+                   ${GOOD_PYTHON})
+  set_tests_properties(can_vm_roundtrip PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+# ---- end CAN (issue 7)

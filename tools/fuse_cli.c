@@ -14,8 +14,15 @@ void fuse_cli_usage(FILE *f)
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
           "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
           "              --kod-max-occlusion SHARE\n"
-          "              --w-ground W  --w-ratio W\n"
+          "              --w-ground W  --w-ratio W  --no-ground (plane, not the grid)\n"
+          "              --refine-on-plane (frames without a grid: ground term against the plane)\n"
+          "              --add-mode paper|both  --add-score-scale S  --add-min-score S  --add-min-height PX\n"
+          "              --add-steps N  --add-step M  --add-min-points N  --add-explained-iou I  --add-camera-only\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL\n"
+          "              --track-box detection|filtered  --track-assign greedy|hungarian (every class)\n"
+          "              --track-tentative-scale S  --track-coast N  --track-coast-decay D  --track-fallback M\n"
+          "              --track-class CLASS.FIELD=V (min_hits max_age coast coast_min_hits\n"
+          "              confirm tentative fallback threshold filtered=0|1)\n"
           "              --stats FILE  --objects FILE (provenance per result line)  --quiet\n",
           f);
 }
@@ -26,7 +33,7 @@ void fuse_cli_init(fuse_cli_t *o, int argc, char **argv)
     memset(o, 0, sizeof *o);
     good_fuser_config_default(&o->cfg);
     o->track = true;
-    o->add = true;
+    good_track_config_default(&o->track_cfg);
     for (i = 1; i + 1 < argc; i++) {
         if (strcmp(argv[i], "--det3d") == 0 && strcmp(argv[i + 1], "pointgnn") == 0) {
             /* Point-GNN's raw scores are about 0..160; on the dev sequences noisy-OR
@@ -69,14 +76,86 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
     else if (strcmp(a, "--quiet") == 0) o->quiet = 1;
     else if (strcmp(a, "--no-kod") == 0) cfg->enable_kod = false;
     else if (strcmp(a, "--no-refine") == 0) cfg->enable_refine = false;
-    else if (strcmp(a, "--no-add") == 0) o->add = false;
+    else if (strcmp(a, "--no-add") == 0) cfg->enable_add = false;
+    else if (strcmp(a, "--no-ground") == 0) cfg->enable_ground = false;
+    else if (strcmp(a, "--refine-on-plane") == 0) cfg->refine_on_plane = true;
+    else if (strcmp(a, "--add-camera-only") == 0) cfg->add.camera_only = true;
+    else if (ARG("--add-mode")) {
+        if (strcmp(v, "paper") == 0) cfg->add.mode = GOOD_ADD_PAPER;
+        else if (strcmp(v, "both") == 0) cfg->add.mode = GOOD_ADD_BOTH_WAYS;
+        else goto bad;
+    }
+    else if (ARG("--add-score-scale")) cfg->add.score_scale = strtof(v, NULL);
+    else if (ARG("--add-min-score")) {
+        int c;
+        for (c = 0; c < GOOD_MAX_CLASSES; c++) cfg->add.min_score_2d[c] = strtof(v, NULL);
+    }
+    else if (ARG("--add-min-height")) cfg->add.min_height_px = strtof(v, NULL);
+    else if (ARG("--add-steps")) cfg->add.n_steps = (uint8_t)atoi(v);
+    else if (ARG("--add-step")) cfg->add.step_m = strtof(v, NULL);
+    else if (ARG("--add-min-points")) cfg->add.min_points = (uint16_t)atoi(v);
+    else if (ARG("--add-explained-iou")) cfg->add.explained_iou = strtof(v, NULL);
     else if (strcmp(a, "--no-track") == 0) o->track = false;
+    else if (ARG("--track-box")) {
+        int c;
+        uint8_t b;
+        if (strcmp(v, "detection") == 0) b = GOOD_TRACK_BOX_DETECTION;
+        else if (strcmp(v, "filtered") == 0) b = GOOD_TRACK_BOX_FILTERED;
+        else goto bad;
+        for (c = 0; c < GOOD_MAX_CLASSES; c++) o->track_cfg.cls[c].box_output = b;
+    }
+    else if (ARG("--track-assign")) {
+        int c;
+        uint8_t m;
+        if (strcmp(v, "greedy") == 0) m = GOOD_TRACK_GREEDY;
+        else if (strcmp(v, "hungarian") == 0) m = GOOD_TRACK_HUNGARIAN;
+        else goto bad;
+        for (c = 0; c < GOOD_MAX_CLASSES; c++) o->track_cfg.cls[c].assign = m;
+    }
+    else if (ARG("--track-tentative-scale")) {
+        int c;
+        for (c = 0; c < GOOD_MAX_CLASSES; c++) o->track_cfg.cls[c].tentative_score_scale = strtof(v, NULL);
+    }
+    else if (ARG("--track-coast")) {
+        int c;
+        for (c = 0; c < GOOD_MAX_CLASSES; c++) o->track_cfg.cls[c].emit_coast_frames = (uint8_t)atoi(v);
+    }
+    else if (ARG("--track-class")) {
+        /* CLASS.FIELD=VALUE, FIELD one of min_hits max_age coast confirm tentative fallback threshold */
+        char name[32];
+        const char *dot = strchr(v, '.'), *eq = strchr(v, '=');
+        int c;
+        good_track_class_config_t *k;
+        if (dot == NULL || eq == NULL || eq < dot || (size_t)(dot - v) >= sizeof name) goto bad;
+        memcpy(name, v, (size_t)(dot - v));
+        name[dot - v] = '\0';
+        if ((c = kitti_class_id(name)) < 0) goto bad;
+        k = &o->track_cfg.cls[c];
+#define FIELD(f) (strncmp(dot + 1, f "=", strlen(f) + 1) == 0)
+        if (FIELD("min_hits")) k->min_hits = (uint8_t)atoi(eq + 1);
+        else if (FIELD("max_age")) k->max_age = (uint8_t)atoi(eq + 1);
+        else if (FIELD("coast")) k->emit_coast_frames = (uint8_t)atoi(eq + 1);
+        else if (FIELD("coast_min_hits")) k->coast_min_hits = (uint16_t)atoi(eq + 1);
+        else if (FIELD("filtered")) k->box_output = atoi(eq + 1) ? GOOD_TRACK_BOX_FILTERED : GOOD_TRACK_BOX_DETECTION;
+        else if (FIELD("confirm")) k->confirm_score = strtof(eq + 1, NULL);
+        else if (FIELD("tentative")) k->tentative_score_scale = strtof(eq + 1, NULL);
+        else if (FIELD("fallback")) k->fallback_m = strtof(eq + 1, NULL);
+        else if (FIELD("threshold")) k->threshold = strtof(eq + 1, NULL);
+        else goto bad;
+#undef FIELD
+    }
+    else if (ARG("--track-coast-decay")) o->track_cfg.coast_decay = strtof(v, NULL);
+    else if (ARG("--track-fallback")) {
+        int c;
+        for (c = 0; c < GOOD_MAX_CLASSES; c++) o->track_cfg.cls[c].fallback_m = strtof(v, NULL);
+    }
     else if (strcmp(a, "--baseline") == 0) {
         /* every stage off: the 3D detections pass through with their own (normalised) score */
         cfg->enable_match = false;
         cfg->enable_kod = false;
         cfg->enable_refine = false;
-        o->add = false;
+        cfg->enable_add = false;
+        cfg->enable_ground = false;
         o->track = false;
     }
     else if (ARG("--matching")) {

@@ -9,11 +9,12 @@
 #include <stdio.h>
 
 #include "good/good_pipeline.h"
+#include "good/good_track.h"
 
 typedef struct fuse_cli {
     good_fuser_config_t cfg; /* the fuser's config after the flags */
     bool track;              /* run the tracker after the fuser (--no-track clears) */
-    bool add;                /* add cuboids for unmatched 2D boxes (--no-add clears) */
+    good_track_config_t track_cfg; /* the tracker's config after the --track-* flags */
     const char *stats_path;  /* --stats FILE */
     const char *objects_path; /* --objects FILE */
     int quiet;               /* --quiet */

@@ -20,13 +20,16 @@
 
 #include "good/good.h"
 #include "good/good_pipeline.h"
+#include "good/good_track.h"
 #include "fuse_cli.h"
+#include "can_out.h"
 #include "kitti_io.h"
 
 static void usage(void)
 {
     fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n", stderr);
     fuse_cli_usage(stderr);
+    can_out_usage(stderr);
 }
 
 static int64_t clock_us(void *ctx)
@@ -38,14 +41,16 @@ static int64_t clock_us(void *ctx)
 }
 
 typedef struct totals {
-    uint64_t v[32];
+    uint64_t v[64];
 } totals_t;
 
 #define STAT_FIELDS(X)                                                                                       \
     X(n_in_3d) X(n_in_2d) X(drop_3d_invalid) X(drop_3d_class) X(drop_3d_capacity) X(drop_3d_output)      \
     X(drop_2d_invalid) X(drop_2d_class) X(drop_2d_capacity) X(drop_2d_camera) X(drop_2d_outside)          \
     X(n_matched) X(n_matched_2d) X(n_unmatched_2d) X(n_refined) X(n_matched_unrefined) X(n_refine_skipped) X(n_kept)          \
-    X(n_deleted) X(n_cameras_missing) X(n_out) X(refine_evals)
+    X(n_deleted) X(n_added) X(add_off) X(add_ineligible) X(add_explained) X(add_horizon) X(add_no_points)      \
+    X(add_duplicate) X(add_capacity) X(n_points_in) X(points_subsampled) X(points_rejected) X(points_decimated) \
+    X(n_cameras_missing) X(n_out) X(refine_evals)
 
 static void add_stats(totals_t *t, const good_fuse_stats_t *s)
 {
@@ -70,11 +75,18 @@ int main(int argc, char **argv)
     const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path;
     const char *objects_path;
     static fuse_cli_t opt; /* the config lives here: the fuser keeps a pointer to it */
+    static can_out_t can;  /* --can-log / --can: CAN output of the final objects */
     FILE *objects = NULL;
     static good_fuser_t fuser; /* the library's state: static storage */
+    static good_track_state_t tracker; /* the tracker's state (about 180 KB): static storage */
+    good_track_stats_t ts_tot;
     good_calib_t calib;
     kitti_calib_t kc;
     kitti_seq_t ks;
+    void *ws;
+    size_t ws_bytes, scan_cap = 0;
+    float *scan = NULL;
+    int n_scans = 0;
     float M_img_lidar[12];
     int i, n_frames, frame, quiet, img_w, img_h;
     FILE *out;
@@ -83,6 +95,7 @@ int main(int argc, char **argv)
     good_status_t st;
 
     fuse_cli_init(&opt, argc, argv);
+    can_out_init(&can);
     opt.cfg.clock_us = clock_us;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -91,6 +104,10 @@ int main(int argc, char **argv)
 #define ARG(name) (strcmp(a, name) == 0 && v != NULL && (i++, 1))
         if (r > 0) continue;
         if (r < 0) { usage(); return 2; }
+        if ((r = can_out_arg(&can, argc, argv, &i)) != 0) {
+            if (r < 0) { usage(); return 2; }
+            continue;
+        }
         if (ARG("--root")) root = v;
         else if (ARG("--seq")) seq = v;
         else if (ARG("--det3d")) det3d = v;
@@ -127,6 +144,24 @@ int main(int argc, char **argv)
         fprintf(stderr, "good-kitti: good_fuser_init: %s\n", good_status_str(st));
         return 1;
     }
+    if (opt.track && (st = good_track_init(&tracker, &opt.track_cfg)) < 0) {
+        fprintf(stderr, "good-kitti: good_track_init: %s\n", good_status_str(st));
+        return 1;
+    }
+    memset(&ts_tot, 0, sizeof ts_tot);
+    /* the ground grid and the add stage's buffers: one allocation at start-up */
+    ws_bytes = good_fuser_workspace_bytes(&opt.cfg);
+    ws = NULL;
+    if (ws_bytes > 0u && posix_memalign(&ws, 16, ws_bytes) != 0) {
+        ws = NULL;
+    }
+    if (ws == NULL || (st = good_fuser_set_workspace(&fuser, ws, ws_bytes)) < 0) {
+        fprintf(stderr, "good-kitti: workspace of %zu bytes: %s\n", ws_bytes, ws ? good_status_str(st) : "no memory");
+        return 1;
+    }
+    if (can_out_open(&can) < 0) {
+        return 1;
+    }
     out = fopen(out_path, "w");
     if (out == NULL) {
         perror(out_path);
@@ -143,7 +178,9 @@ int main(int argc, char **argv)
     }
     memset(&tot, 0, sizeof tot);
     for (frame = 0; frame < n_frames; frame++) {
-        static good_object_t objs[GOOD_MAX_OBJECTS];
+        static good_object_t fused[GOOD_MAX_OBJECTS];
+        static good_object_t tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
+        const good_object_t *objs = fused;
         good_frame_t fr;
         good_fuse_stats_t s;
         size_t no = 0, k;
@@ -155,8 +192,46 @@ int main(int argc, char **argv)
         fr.cam[0].boxes = ks.b2 + ks.off2[frame];
         fr.cam[0].n_boxes = ks.off2[frame + 1] - ks.off2[frame];
         fr.cam[0].present = true;
+        { /* LiDAR where training/velodyne/SEQ/ has this frame's scan */
+            char path[4096];
+            long np;
+            snprintf(path, sizeof path, "%s/training/velodyne/%s/%06d.bin", root, seq, frame);
+            np = kitti_read_scan(path, &scan, &scan_cap);
+            if (np >= 0) {
+                fr.points = scan;
+                fr.n_points = (size_t)np;
+                n_scans++;
+            }
+        }
         t0 = clock_us(NULL);
-        st = good_fuser_step(&fuser, &fr, objs, GOOD_MAX_OBJECTS, &no, &s);
+        st = good_fuser_step(&fuser, &fr, fused, GOOD_MAX_OBJECTS, &no, &s);
+        if (st >= 0 && opt.track) {
+            /* the tracker after the fuser: tracked boxes replace their detections */
+            good_track_stats_t ts;
+            size_t nt = 0;
+            st = good_track_step(&tracker, fr.t_us, fused, no, NULL, tracked,
+                                 sizeof tracked / sizeof tracked[0], &nt, &ts);
+            if (st >= 0) {
+                objs = tracked;
+                no = nt;
+                ts_tot.n_in += ts.n_in;
+                ts_tot.drop_invalid += ts.drop_invalid;
+                ts_tot.drop_class += ts.drop_class;
+                ts_tot.drop_capacity += ts.drop_capacity;
+                ts_tot.drop_output += ts.drop_output;
+                ts_tot.n_matched += ts.n_matched;
+                ts_tot.n_matched_fallback += ts.n_matched_fallback;
+                ts_tot.n_births += ts.n_births;
+                ts_tot.n_birth_refused += ts.n_birth_refused;
+                ts_tot.n_evicted += ts.n_evicted;
+                ts_tot.n_deaths += ts.n_deaths;
+                ts_tot.n_resets += ts.n_resets;
+                ts_tot.n_out_confirmed += ts.n_out_confirmed;
+                ts_tot.n_out_tentative += ts.n_out_tentative;
+                ts_tot.n_out_untracked += ts.n_out_untracked;
+                ts_tot.n_out_coast += ts.n_out_coast;
+            }
+        }
         t1 = clock_us(NULL);
         if (st < 0) {
             fprintf(stderr, "good-kitti: frame %d: %s\n", frame, good_status_str(st));
@@ -165,6 +240,10 @@ int main(int argc, char **argv)
         us_total += (double)(t1 - t0);
         if ((double)(t1 - t0) > us_max) us_max = (double)(t1 - t0);
         add_stats(&tot, &s);
+        /* CAN output of the frame's final objects (after the tracker when it runs) */
+        if (can_out_frame(&can, objs, no, fr.t_us) < 0) {
+            return 1;
+        }
         for (k = 0; k < no; k++) {
             const good_object_t *o = &objs[k];
             kitti_cam_box_t cb;
@@ -177,8 +256,8 @@ int main(int argc, char **argv)
                 r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
             }
             alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
-            fprintf(out, "%d -1 %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n", frame,
-                    kitti_class_name(o->box.class_id), alpha, (double)r.u_min, (double)r.v_min, (double)r.u_max,
+            fprintf(out, "%d %ld %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n", frame,
+                    o->track_id != 0 ? (long)o->track_id : -1L, kitti_class_name(o->box.class_id), alpha, (double)r.u_min, (double)r.v_min, (double)r.u_max,
                     (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry, (double)o->box.score);
             if (objects != NULL) {
                 static const char *const prov[4] = {"refined", "kept", "added", "tracked"};
@@ -199,12 +278,31 @@ int main(int argc, char **argv)
             return 1;
         }
         if (!quiet || stats_path) {
-            fprintf(sf, "seq %s det3d %s det2d %s malformed_lines %zu\n", seq, det3d, det2d, ks.n_bad_lines);
+            fprintf(sf, "seq %s det3d %s det2d %s malformed_lines %zu scans %d\n", seq, det3d, det2d, ks.n_bad_lines,
+                    n_scans);
             print_stats(sf, &tot, n_frames, us_total, us_max);
+            can_out_print_stats(&can, sf);
+            if (opt.track) {
+                fprintf(sf, "track_in %u\ntrack_drop_invalid %u\ntrack_drop_class %u\ntrack_drop_capacity %u\n"
+                            "track_drop_output %u\ntrack_matched %u\ntrack_matched_fallback %u\ntrack_births %u\n"
+                            "track_birth_refused %u\ntrack_evicted %u\ntrack_deaths %u\ntrack_resets %u\n"
+                            "track_out_confirmed %u\ntrack_out_tentative %u\ntrack_out_untracked %u\n"
+                            "track_out_coast %u\n",
+                        ts_tot.n_in, ts_tot.drop_invalid, ts_tot.drop_class, ts_tot.drop_capacity,
+                        ts_tot.drop_output, ts_tot.n_matched, ts_tot.n_matched_fallback, ts_tot.n_births,
+                        ts_tot.n_birth_refused, ts_tot.n_evicted, ts_tot.n_deaths, ts_tot.n_resets,
+                        ts_tot.n_out_confirmed, ts_tot.n_out_tentative, ts_tot.n_out_untracked, ts_tot.n_out_coast);
+            }
         }
         if (stats_path) fclose(sf);
     }
+    if (can_out_close(&can) < 0) {
+        fprintf(stderr, "good-kitti: closing the CAN output failed\n");
+        return 1;
+    }
     good_fuser_deinit(&fuser);
     kitti_seq_free(&ks);
+    free(scan);
+    free(ws);
     return 0;
 }

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # Installs what the build and the tests need on Debian 12 (run as root), and
 # only what is missing: a second run does nothing but check.
-#   host:   compilers, Eigen, NLopt, LCM, libccd, cmocka, can-utils, Boost (benchmark peer)
+#   host:   compilers, Eigen, NLopt, LCM, libccd, cmocka, can-utils, Boost (benchmark peer),
+#           iproute2 (the LCM node test runs in its own network namespace)
 #   cross:  aarch64 / armhf gcc, qemu-user, arm64 libraries via multiarch,
 #           arm-none-eabi gcc + newlib for the bare-metal `minimal` build,
 #           armhf likewise; Debian's arm64 / armhf LCM unpacked into
@@ -19,9 +20,11 @@ export DEBIAN_FRONTEND=noninteractive
 
 host_pkgs=(build-essential cmake ninja-build pkg-config git python3 python3-venv python3-pip
   libeigen3-dev libnlopt-dev liblcm-dev liblcm-bin libglib2.0-dev libccd-dev libcmocka-dev
-  can-utils libboost-dev
+  can-utils libboost-dev iproute2
   gcc-aarch64-linux-gnu g++-aarch64-linux-gnu gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf
   qemu-user qemu-user-static gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
+# the CAN round-trip test (tests/can_vm): a VM with Debian's kernel, a busybox initramfs
+host_pkgs+=(qemu-system-x86 busybox-static)
 cross_pkgs=()
 for a in arm64 armhf; do
   cross_pkgs+=(libnlopt-dev:$a libccd-dev:$a libcmocka-dev:$a libglib2.0-dev:$a)
@@ -80,13 +83,25 @@ for pair in arm64:aarch64-linux-gnu armhf:arm-linux-gnueabihf; do
   fi
 done
 
+# Debian's kernel for the CAN VM test (tests/can_vm/run.sh): the package linux-image-amd64 points at,
+# downloaded (not installed) into build/can-vm/deb
+kdeb_dir="$here/build/can-vm/deb"
+if ! ls "$kdeb_dir"/linux-image-6.1*-amd64_*.deb >/dev/null 2>&1; then
+  apt_update
+  kpkg="$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-6/{print $2; exit}')"
+  log "downloading $kpkg into $kdeb_dir"
+  mkdir -p "$kdeb_dir"
+  chmod 777 "$kdeb_dir"
+  ( cd "$kdeb_dir" && quiet apt-get download "$kpkg" )
+fi
+
 # Python tools in a project venv.
 venv="$here/.venv"
 if [ ! -x "$venv/bin/python" ]; then
   log "creating $venv"
   /usr/bin/python3 -m venv "$venv"
 fi
-if ! "$venv/bin/python" -c "import shapely, numpy, matplotlib, pytest" 2>/dev/null; then
+if ! "$venv/bin/python" -c "import shapely, numpy, matplotlib, pytest, cantools, can, crccheck, scipy, trackeval" 2>/dev/null; then
   log "pip install -r tools/requirements.txt"
   quiet "$venv/bin/pip" install -r "$here/tools/requirements.txt"
 fi

@@ -10,6 +10,7 @@
 #include "good/good.h"
 #include "good/good_ground.h"
 #include "good/good_pipeline.h"
+#include "good/good_track.h"
 
 #define ROW_CAP(name) printf("| `%s` | %ld |\n", #name, (long)(name))
 #define ROW_TYPE(t) printf("| `%s` | %lu |\n", #t, (unsigned long)sizeof(t))
@@ -40,11 +41,20 @@ int main(void)
     ROW_TYPE(good_fuser_config_t);
     ROW_TYPE(good_fuser_t);
     ROW_TYPE(good_ground_state_t);
+    ROW_TYPE(good_add_state_t);
+    ROW_TYPE(good_track_config_t);
+    ROW_TYPE(good_track_state_t);
     {
         good_ground_config_t gc;
+        good_fuser_config_t fc;
         good_ground_config_default(&gc);
+        good_fuser_config_default(&fc);
         printf("| ground workspace, default config (200 x 200 cells) | %lu |\n",
                (unsigned long)good_ground_workspace_bytes(&gc));
+        printf("| add workspace, default config (%d candidates x %u points) | %lu |\n", GOOD_ADD_MAX_CANDIDATES,
+               (unsigned)fc.add.max_points, (unsigned long)GOOD_ADD_WORKSPACE_BYTES(fc.add.max_points));
+        printf("| fuser workspace (good_fuser_workspace_bytes, default config) | %lu |\n",
+               (unsigned long)good_fuser_workspace_bytes(&fc));
     }
     return 0;
 }

@@ -18,5 +18,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 set(ENV{PKG_CONFIG_LIBDIR}
     "${GOOD_LCM_SYSROOT}/usr/lib/${GOOD_TRIPLE}/pkgconfig:/usr/lib/${GOOD_TRIPLE}/pkgconfig:/usr/share/pkgconfig")
+# The loader and libc of the multiarch packages (-L /), not the cross toolchain's
+# (/usr/TRIPLE): the multiarch libraries (NLopt, ccd, cmocka, glib) are built
+# against that libc, and mixing the cross loader with the multiarch libc made
+# pthread_create spin forever (LCM's file:// reader starts a thread). The cross
+# toolchain's folder stays on the path for libstdc++, which has no multiarch package here.
 set(CMAKE_CROSSCOMPILING_EMULATOR
-    "${GOOD_QEMU};-L;/usr/${GOOD_TRIPLE};-E;LD_LIBRARY_PATH=/usr/lib/${GOOD_TRIPLE}:/lib/${GOOD_TRIPLE}:${GOOD_LCM_SYSROOT}/usr/lib/${GOOD_TRIPLE}")
+    "${GOOD_QEMU};-L;/;-E;LD_LIBRARY_PATH=/lib/${GOOD_TRIPLE}:/usr/lib/${GOOD_TRIPLE}:/usr/${GOOD_TRIPLE}/lib:${GOOD_LCM_SYSROOT}/usr/lib/${GOOD_TRIPLE}")

@@ -5,8 +5,10 @@
 #include "good/good_config.h"
 #include "good/good_types.h"
 #include "good/good_geometry.h"
+#include "good/good_add.h"
 #include "good/good_ground.h"
 #include "good/good_match.h"
 #include "good/good_pipeline.h"
 #include "good/good_refine.h"
+#include "good/good_track.h"
 #endif /* GOOD_H */

@@ -29,6 +29,7 @@ typedef enum good_status {
     GOOD_OK = 0,
     GOOD_NOTE_TRUNCATED = 1, /**< more items than capacity: highest scores kept, rest counted */
     GOOD_NOTE_MAXEVAL = 2,   /**< an iterative solver stopped at its evaluation bound */
+    GOOD_NOTE_REJECTED = 3,  /**< valid input that gave no result (the stage says why) */
     GOOD_ERR_INVAL = -1,     /**< bad argument or config: a contract violation */
     GOOD_ERR_RANGE = -2,     /**< input value out of range, NaN or Inf */
     GOOD_ERR_CAPACITY = -3,  /**< a count above a compile-time capacity */
@@ -120,6 +121,8 @@ typedef struct good_object {
     int16_t idx_2d;     /**< index of the 2D input box in its camera's list, -1 if none */
     uint8_t refine_status; /**< 0 not refined, 1 refined, 2 refine failed (input box kept) */
     uint32_t track_id;  /**< 0 when not tracked */
+    float velocity[3];  /**< velocity (m/s) on the axes of box's frame (LiDAR): over ground when the tracker is given poses, else relative to the sensor; 0 when not tracked */
+    uint16_t age;       /**< frames since the track's birth (0 when not tracked) */
 } good_object_t;
 
 #ifdef __cplusplus
