@@ -183,6 +183,11 @@ if(GOOD_WITH_LCM AND TARGET good_io_lcm)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_lcm_node.sh ${PROJECT_BINARY_DIR} ${GOOD_SHARED_DATA})
     set_tests_properties(lcm_node_udpm PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc" TIMEOUT 120
                          RUN_SERIAL TRUE)
+    if(GOOD_SANITIZE)
+      # the sanitizer build fuses a full-scan frame several times slower: at half speed it lost
+      # packets in the kernel's socket buffer (reported as incomplete scans); play at a quarter
+      set_tests_properties(lcm_node_udpm PROPERTIES ENVIRONMENT "GOOD_PLAY_SPEED=0.25")
+    endif()
   elseif(EXISTS "${PROJECT_SOURCE_DIR}/.venv/bin/python")
     # the cross-built tools under the emulator, on a short sequence (0003, 144 frames)
     string(REPLACE ";" "|" _emu "${CMAKE_CROSSCOMPILING_EMULATOR}")
@@ -196,7 +201,7 @@ endif()
 # ---- end LCM (issue 6)
 
 # ---- CAN output (issue 7): the DBC files, the bus load, cantools + python-can, the VM round trip
-if(TARGET good_can)
+if(TARGET good_can AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME can_dbc_generated COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/lib/io_can/gen_dbc.py --check)
   set_tests_properties(can_dbc_generated PROPERTIES LABELS unit)
 endif()
@@ -216,8 +221,8 @@ if(TARGET good-kitti AND NOT CMAKE_CROSSCOMPILING)
                    ${GOOD_SHARED_DATA} --max-objects 5)
   set_tests_properties(can_dbc_cantools_truncated PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
 endif()
-if(TARGET good_can_socket AND NOT CMAKE_CROSSCOMPILING)
-  # the sender inside the VM: statically linked, the library's SocketCAN writer
+if(TARGET good_can_socket AND NOT CMAKE_CROSSCOMPILING AND NOT GOOD_SANITIZE)
+  # the sender inside the VM: statically linked (hence not in the sanitizer build), the library's SocketCAN writer
   add_executable(can_vm_node can_vm/node.c)
   target_link_libraries(can_vm_node PRIVATE good::can_socket m)
   target_link_options(can_vm_node PRIVATE -static)
@@ -228,3 +233,21 @@ if(TARGET good_can_socket AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(can_vm_roundtrip PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 # ---- end CAN (issue 7)
+
+# ---- soak (issue 8): a short version of good-soak (docs/PERFORMANCE.md): 3 passes over 0001 (with its 31
+# scans) and 0003 in one process; fails on a heap call per frame, output drift between passes or RSS growth.
+# The soak_fault_* runs inject one fault each in pass 2 and must report it (the checks can fail).
+if(TARGET good-soak AND NOT CMAKE_CROSSCOMPILING AND NOT GOOD_SANITIZE)
+  add_test(NAME soak_short
+           COMMAND good-soak --root ${GOOD_SHARED_DATA}/kitti_tracking --seqs 0001,0003 --passes 3 --every 1)
+  set_tests_properties(soak_short PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc" TIMEOUT 60)
+  foreach(_fault heap drift leak)
+    add_test(NAME soak_fault_${_fault}
+             COMMAND good-soak --root ${GOOD_SHARED_DATA}/kitti_tracking --seqs 0003 --passes 2 --fault ${_fault})
+    set_tests_properties(soak_fault_${_fault} PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 60)
+  endforeach()
+  set_tests_properties(soak_fault_heap PROPERTIES PASS_REGULAR_EXPRESSION "FAILED \\(heap calls;\\)")
+  set_tests_properties(soak_fault_drift PROPERTIES PASS_REGULAR_EXPRESSION "FAILED \\(output drift;\\)")
+  set_tests_properties(soak_fault_leak PROPERTIES PASS_REGULAR_EXPRESSION "FAILED \\(RSS growth;\\)")
+endif()
+# ---- end soak (issue 8)

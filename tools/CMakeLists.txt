@@ -90,3 +90,11 @@ good_target_warnings(good-bench-can)
 add_executable(good-bench-add bench_add.c)
 target_link_libraries(good-bench-add PRIVATE good::good good_kitti_io)
 good_target_warnings(good-bench-add)
+
+# Soak (issue 8): every development sequence replayed N times in one process through the fuser and the
+# tracker; heap calls per frame (the tests' heap guard), resident memory and the output hash per pass
+if(GOOD_BUILD_TESTS)
+  add_executable(good-soak soak.c)
+  target_link_libraries(good-soak PRIVATE good::good good_kitti_io good_fuse_cli good_test_support)
+  good_target_warnings(good-soak)
+endif()

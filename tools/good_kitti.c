@@ -30,6 +30,47 @@ static void usage(void)
     fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n", stderr);
     fuse_cli_usage(stderr);
     can_out_usage(stderr);
+    fputs("  calibration drift (the fuser's T_cam_lidar only; conversions and output keep the true one):\n"
+          "              --calib-rot-deg roll|pitch|yaw=DEG  --calib-trans-m x|y|z=M  (LiDAR axes; repeatable,\n"
+          "              composed in order: T_cam_lidar' = T_cam_lidar * D1 * D2 ...)\n",
+          stderr);
+}
+
+/* --calib-rot-deg / --calib-trans-m: D = D * (rotation about a LiDAR axis | translation along one).
+ * roll is about x (forward), pitch about y (left), yaw about z (up), counter-clockwise. */
+static int calib_delta_arg(double D[12], const char *v, int is_rot)
+{
+    static const char *const rot_names[3] = {"roll", "pitch", "yaw"};
+    static const char *const trans_names[3] = {"x", "y", "z"};
+    const char *eq = strchr(v, '=');
+    double k[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}, out[12], x;
+    char *end;
+    int ax = -1, r, c;
+    if (eq == NULL) return -1;
+    for (r = 0; r < 3; r++) {
+        const char *n = is_rot ? rot_names[r] : trans_names[r];
+        if (strlen(n) == (size_t)(eq - v) && strncmp(v, n, (size_t)(eq - v)) == 0) ax = r;
+    }
+    x = strtod(eq + 1, &end);
+    if (ax < 0 || end == eq + 1 || *end != '\0' || !isfinite(x)) return -1;
+    if (is_rot) {
+        const double a = x * 3.14159265358979323846 / 180.0, ca = cos(a), sa = sin(a);
+        const int i = (ax + 1) % 3, j = (ax + 2) % 3; /* the plane rotated: (y,z), (z,x), (x,y) */
+        k[4 * i + i] = ca;
+        k[4 * i + j] = -sa;
+        k[4 * j + i] = sa;
+        k[4 * j + j] = ca;
+    } else {
+        k[4 * ax + 3] = x;
+    }
+    for (r = 0; r < 3; r++) {
+        for (c = 0; c < 4; c++) {
+            out[4 * r + c] = D[4 * r] * k[c] + D[4 * r + 1] * k[4 + c] + D[4 * r + 2] * k[8 + c] +
+                             (c == 3 ? D[4 * r + 3] : 0.0);
+        }
+    }
+    memcpy(D, out, sizeof out);
+    return 0;
 }
 
 static int64_t clock_us(void *ctx)
@@ -81,6 +122,9 @@ int main(int argc, char **argv)
     static good_track_state_t tracker; /* the tracker's state (about 180 KB): static storage */
     good_track_stats_t ts_tot;
     good_calib_t calib;
+    good_calib_t calib_fuser; /* what the fuser is given: calib, or calib with a drifted T_cam_lidar */
+    double calib_D[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}; /* --calib-*: the drift, LiDAR frame */
+    int calib_drift = 0;
     kitti_calib_t kc;
     kitti_seq_t ks;
     void *ws;
@@ -113,6 +157,13 @@ int main(int argc, char **argv)
         else if (ARG("--det3d")) det3d = v;
         else if (ARG("--det2d")) det2d = v;
         else if (ARG("--out")) out_path = v;
+        else if (ARG("--calib-rot-deg") || ARG("--calib-trans-m")) {
+            if (calib_delta_arg(calib_D, v, strcmp(a, "--calib-rot-deg") == 0) != 0) {
+                fprintf(stderr, "good-kitti: bad value '%s' for %s\n", v, a);
+                return 2;
+            }
+            calib_drift = 1;
+        }
         else { fprintf(stderr, "good-kitti: unknown or incomplete argument '%s'\n", a); usage(); return 2; }
 #undef ARG
     }
@@ -139,8 +190,21 @@ int main(int argc, char **argv)
     img_w = ks.img_w;
     img_h = ks.img_h;
     n_frames = ks.n_frames;
-    good_camera_matrix(&calib.cam[0], M_img_lidar);
-    if ((st = good_fuser_init(&fuser, &opt.cfg, &calib)) < 0) {
+    good_camera_matrix(&calib.cam[0], M_img_lidar); /* the output's 2D boxes: the true calibration */
+    calib_fuser = calib;
+    if (calib_drift) {
+        /* T_cam_lidar' = T_cam_lidar * D (double, from the file's values): only the fuser sees it */
+        int r, c;
+        for (r = 0; r < 3; r++) {
+            for (c = 0; c < 4; c++) {
+                const double v = kc.T_cam_lidar[4 * r] * calib_D[c] + kc.T_cam_lidar[4 * r + 1] * calib_D[4 + c] +
+                                 kc.T_cam_lidar[4 * r + 2] * calib_D[8 + c] + (c == 3 ? kc.T_cam_lidar[4 * r + 3] : 0.0);
+                if (c < 3) calib_fuser.cam[0].T_cam_lidar.R[3 * r + c] = (float)v;
+                else calib_fuser.cam[0].T_cam_lidar.t[r] = (float)v;
+            }
+        }
+    }
+    if ((st = good_fuser_init(&fuser, &opt.cfg, &calib_fuser)) < 0) {
         fprintf(stderr, "good-kitti: good_fuser_init: %s\n", good_status_str(st));
         return 1;
     }

@@ -184,7 +184,7 @@ good_status_t good_fuser_set_workspace(good_fuser_t *f, void *ws, size_t bytes)
     if (need == 0u) {
         return GOOD_ERR_INVAL;
     }
-    if (ws == NULL || bytes < need || ((uintptr_t)ws % 16u) != 0u) {
+    if (ws == NULL || bytes < need || ((uintptr_t)ws % sizeof(float)) != 0u) {
         return GOOD_ERR_WORKSPACE;
     }
     g = ground_bytes(f->cfg);
