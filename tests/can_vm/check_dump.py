@@ -27,7 +27,16 @@ def read_log_lines(lines, path):
     return [(m.arbitration_id, bytes(m.data), m.is_fd) for m in can.LogReader(path)]
 
 
-def check(run_dir, name, db, fd, expect_down):
+def is_subsequence(a, b):
+    """Every message of a appears in b, in the same order."""
+    it = iter(b)
+    return all(any(x == y for y in it) for x in a)
+
+
+def check(run_dir, name, db, fd, expect_down, inflight=0):
+    """inflight: messages that may be lost between a successful write and candump when the interface
+    is taken down from outside (asynchronously) while the sender writes: the kernel accepted them,
+    then dropped them on the downed device. 0: candump must equal what the writer sent."""
     fails = []
     node = [ln for ln in open(os.path.join(run_dir, name + ".node"))]
     sent = read_log_lines([ln[5:] for ln in node if ln.startswith("SENT ")], os.path.join(run_dir, name + "-sent.log"))
@@ -37,9 +46,11 @@ def check(run_dir, name, db, fd, expect_down):
         return [f"{name}: no summary from the sender"]
     kv = summary[0].split()[1:]
     st = {kv[i]: int(kv[i + 1]) for i in range(0, len(kv) - 1, 2)}
-    if got != sent:
+    lost = len(sent) - len(got)
+    if got != sent and not (0 < lost <= inflight and is_subsequence(got, sent)):
         fails.append(f"{name}: candump got {len(got)} messages, the writer sent {len(sent)}" +
-                     ("" if len(got) != len(sent) else " (contents differ)"))
+                     ("" if len(got) != len(sent) else " (contents differ)") +
+                     (f" (at most {inflight} may be lost in flight)" if inflight else ""))
     if st["sent"] != len(sent):
         fails.append(f"{name}: writer counted {st['sent']} sent, printed {len(sent)}")
     if expect_down and not (st["net_down"] > 0 and st["dropped"] > 0):
@@ -64,8 +75,8 @@ def check(run_dir, name, db, fd, expect_down):
         last_ctr[kind] = raw["Counter"]
         if kind == 0:
             n_frames += 1
-            # the encoder's frame number: the node prints REF lines for the frames it sent, in order
-            frame = ref_frames[n_frames - 1] if n_frames <= len(ref_frames) else -1
+            # the encoder's frame number is the header's FrameCounter (mod 256; the runs are shorter)
+            frame = raw["FrameCounter"] if raw["FrameCounter"] in ref_frames else -1
             continue
         slots = [""] if kind != 4 else [f"_{k}" for k in range(raw["SlotCount"])]
         for sfx in slots:
@@ -91,7 +102,8 @@ def check(run_dir, name, db, fd, expect_down):
         fails.append(f"{name}: the last frame was not sent (the writer did not recover after the interface came up)")
     if expect_down and not after_gap:
         fails.append(f"{name}: no counter gap in the dump although frames were dropped")
-    print(f"{name}: {st['frames']} frames written, {len(got)} messages received = sent, {n_frames} headers, "
+    print(f"{name}: {st['frames']} frames written, {len(got)} messages received "
+          f"{'= sent' if got == sent else f'of {len(sent)} sent ({lost} lost in flight)'}, {n_frames} headers, "
           f"{n_obj} objects decoded within half a step; dropped {st['dropped']} messages "
           f"(ENETDOWN {st['net_down']} frames, queue full {st['queue_full']}), longest send {st['max_send_us']} us")
     return fails
@@ -100,12 +112,14 @@ def check(run_dir, name, db, fd, expect_down):
 def main():
     run_dir, dbc_dir = sys.argv[1], sys.argv[2]
     fails = []
-    for name, fd in (("classic", False), ("fd", True), ("ext", False)):
+    # ext: `ip link set down` from outside while the sender writes 4 objects per frame: up to one
+    # frame's messages (a header and 3 per object) may be accepted by the kernel and then lost
+    for name, fd, inflight in (("classic", False, 0), ("fd", True, 0), ("ext", False, 1 + 3 * 4)):
         if not os.path.exists(os.path.join(run_dir, name + ".node")):
             fails.append(f"{name}: no output from the VM")
             continue
         db = cantools.database.load_file(os.path.join(dbc_dir, f"good_objects_{'fd' if fd else 'classic'}.dbc"))
-        fails += check(run_dir, name, db, fd, True)
+        fails += check(run_dir, name, db, fd, True, inflight)
     vm = [ln.strip() for ln in open(os.path.join(run_dir, "console.log"), errors="replace")]
     for tag, iface in (("fd-on-classic", "vcan0"), ("missing-iface", "nosuch0")):
         if f"VM {tag} exit 1" not in vm or not any(ln.startswith(f"NODE open {iface} failed") for ln in vm):
