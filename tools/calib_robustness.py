@@ -5,7 +5,7 @@
     calib_robustness.py --good-kitti build/host-release/tools/good-kitti --root ../shared/data/kitti_tracking
                         [--rot-deg 0.5,1,2] [--trans-m 0.05,0.1] [--rot-axes roll,pitch,yaw] [--trans-axes x,y,z]
                         [--signs +|+-] [--seqs A,B] [--jobs 2] [--work /tmp/good-calib] [--png FILE] [--md FILE]
-                        [--json FILE] [--margin M]
+                        [--json FILE] [--margin M] [--fused-args=ARGS] [--overlay OTHER.json]
 
 For each perturbation (one axis at a time) good-kitti runs with its defaults (tracker on) and
 `--calib-rot-deg AXIS=DEG` or `--calib-trans-m AXIS=M`: only the fuser's T_cam_lidar drifts
@@ -15,7 +15,9 @@ detections are converted and the results written with the true calibration. The 
 its output does not depend on the calibration (byte-identical files). Every run is evaluated with
 kitti_eval.evaluate (AP R40, moderate, 3D and BEV, Car and Pedestrian) over the sequences. Prints a
 Markdown table and the worst fused-minus-baseline difference; with --margin M, exits 1 if any fused
-figure is more than M points below the baseline.
+figure is more than M points below the baseline. --fused-args=ARGS (with the '=': ARGS starts with
+a dash) adds good-kitti arguments to every fused run, e.g. --fused-args=--no-refine; --overlay draws
+the fused lines of another run's --json file dotted in the PNG. docs/EVALUATION.md has the figures.
 """
 import argparse
 import concurrent.futures as cf
