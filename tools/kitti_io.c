@@ -447,3 +447,33 @@ long kitti_read_scan(const char *path, float **buf, size_t *cap)
     fclose(f);
     return (long)n;
 }
+
+void kitti_write_objects_header(FILE *objects)
+{
+    fputs("# frame provenance camera idx_3d idx_2d score_3d score_2d match_conf refine_status "
+          "(one line per result line, same order)\n", objects);
+}
+
+void kitti_write_object(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
+                        const float M_img_lidar[12], float w, float h, const good_object_t *o)
+{
+    static const char *const prov[4] = {"refined", "kept", "added", "tracked"};
+    kitti_cam_box_t cb;
+    good_box2d_t r;
+    uint32_t fl = 0;
+    double alpha;
+    kitti_lidar_to_cam(kc, &o->box, &cb);
+    if (good_project_box3d(M_img_lidar, 0.1f, &o->box, w, h, &r, &fl) < 0 || !(fl & GOOD_PROJ_IN_IMAGE)) {
+        r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
+    }
+    alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
+    fprintf(out, "%lld %ld %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n", frame,
+            o->track_id != 0 ? (long)o->track_id : -1L, kitti_class_name(o->box.class_id), alpha, (double)r.u_min,
+            (double)r.v_min, (double)r.u_max, (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry,
+            (double)o->box.score);
+    if (objects != NULL) {
+        fprintf(objects, "%lld %s %d %d %d %.6f %.6f %.6f %u\n", frame, prov[o->provenance & 3u], o->camera,
+                o->idx_3d, o->idx_2d, (double)o->score_3d, (double)o->score_2d, (double)o->match_conf,
+                o->refine_status);
+    }
+}

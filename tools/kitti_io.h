@@ -7,6 +7,7 @@
  * camera <-> LiDAR box conversions. Uses the heap (tools may).
  */
 #include <stddef.h>
+#include <stdio.h>
 
 #include "good/good_types.h"
 
@@ -66,6 +67,15 @@ const char *kitti_class_name(int class_id);
  * number of points, 0 for an empty scan, -1 when the file is missing or
  * unreadable (no message: a sequence may have scans for some frames only). */
 long kitti_read_scan(const char *path, float **buf, size_t *cap);
+
+/* The header line of an --objects file (good-kitti, lcm2kitti). */
+void kitti_write_objects_header(FILE *objects);
+
+/* One fused object as a KITTI tracking result line (camera coordinates as label_02, track id or -1,
+ * the 2D box = the cuboid projected with M_img_lidar and clipped to w x h, zero when outside, score with
+ * 9 significant digits) and, when objects != NULL, its provenance line. */
+void kitti_write_object(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
+                        const float M_img_lidar[12], float w, float h, const good_object_t *o);
 
 /* Reads the width and height of a PNG (0 on success). */
 int kitti_png_size(const char *path, int *w, int *h);

@@ -80,8 +80,7 @@ int main(int argc, char **argv)
             perror(objects_path);
             return 1;
         }
-        fputs("# frame provenance camera idx_3d idx_2d score_3d score_2d match_conf refine_status "
-              "(one line per result line, same order)\n", objects);
+        kitti_write_objects_header(objects);
     }
     while ((ev = lcm_eventlog_read_next_event(in)) != NULL) {
         if (strcmp(ev->channel, GOOD_LCM_CH_CALIB) == 0) {
@@ -110,28 +109,8 @@ int main(int argc, char **argv)
             good_camera_matrix(&cal->cam[0], M);
             n_msgs++;
             for (k = 0; k < g_objs.n; k++) {
-                const good_object_t *o = &g_objs.obj[k];
-                kitti_cam_box_t cb;
-                good_box2d_t rr;
-                uint32_t fl = 0;
-                double alpha;
-                kitti_lidar_to_cam(&kc, &o->box, &cb);
-                if (good_project_box3d(M, 0.1f, &o->box, cal->cam[0].width_px, cal->cam[0].height_px, &rr, &fl) < 0 ||
-                    !(fl & GOOD_PROJ_IN_IMAGE)) {
-                    rr.u_min = rr.v_min = rr.u_max = rr.v_max = 0.0f;
-                }
-                alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
-                fprintf(out, "%lld %ld %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n",
-                        (long long)g_objs.sweep_id, o->track_id != 0 ? (long)o->track_id : -1L,
-                        kitti_class_name(o->box.class_id), alpha, (double)rr.u_min, (double)rr.v_min,
-                        (double)rr.u_max, (double)rr.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry,
-                        (double)o->box.score);
-                if (objects != NULL) {
-                    static const char *const prov[4] = {"refined", "kept", "added", "tracked"};
-                    fprintf(objects, "%lld %s %d %d %d %.6f %.6f %.6f %u\n", (long long)g_objs.sweep_id,
-                            prov[o->provenance & 3u], o->camera, o->idx_3d, o->idx_2d, (double)o->score_3d,
-                            (double)o->score_2d, (double)o->match_conf, o->refine_status);
-                }
+                kitti_write_object(out, objects, (long long)g_objs.sweep_id, &kc, M, cal->cam[0].width_px,
+                                   cal->cam[0].height_px, &g_objs.obj[k]);
                 n_lines++;
             }
         }
