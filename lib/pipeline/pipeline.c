@@ -472,6 +472,12 @@ static size_t add_stage(good_fuser_t *f, const good_frame_t *in, const good_grou
         if (n_cand == 0u) {
             continue;
         }
+        if (n_pts == 0u && !ac->camera_only) {
+            /* no scan this frame: every candidate would end with too few points; skip the
+             * yaw fit of each (frames without LiDAR are the common case in replay) */
+            s->add_no_points += (uint32_t)n_cand;
+            continue;
+        }
         acam.M = f->M[c];
         acam.width_px = cam->width_px;
         acam.height_px = cam->height_px;
