@@ -26,6 +26,7 @@ option(GOOD_BUILD_EXAMPLES "Build the examples" ${GOOD_TOP_LEVEL})
 option(GOOD_WERROR "Treat warnings as errors" OFF)
 set(GOOD_SANITIZE "" CACHE STRING "Sanitizers, e.g. address;undefined")
 set(GOOD_USER_CONFIG "" CACHE STRING "User capacity header (GOOD_USER_CONFIG)")
+option(GOOD_FUZZ "libFuzzer harnesses (clang; tests/fuzz)" OFF)
 
 if(GOOD_MINIMAL)
   set(GOOD_WITH_LCM OFF)
@@ -49,6 +50,13 @@ if(GOOD_SANITIZE)
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_san})
 endif()
+if(GOOD_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GOOD_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # coverage instrumentation everywhere; the harnesses link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Flags every good target gets (user config header, warnings, stack usage).
 function(good_library_defaults tgt)
@@ -70,6 +78,10 @@ endif()
 if(GOOD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GOOD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Code size of the core (the bare-metal figure the README quotes).

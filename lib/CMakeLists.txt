@@ -15,6 +15,10 @@ endfunction()
 # match is plain C99 with no external library: part of the bare-metal build too
 good_stage(match SOURCES match/match.c)
 good_stage(ground SOURCES ground/ground.c)
+if(GOOD_FUZZ)
+  # the grid's per-cell loops: comparison tracing there cost 2/3 of fuzz_step's time and guides nothing
+  target_compile_options(good_ground PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 good_stage(track SOURCES track/track.c)
 # CAN output: the encoder (DBC layout, CRC, candump lines) is plain C99 and part of the bare-metal
 # build; the SocketCAN writer is Linux only (GOOD_WITH_SOCKETCAN)

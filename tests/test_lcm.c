@@ -166,6 +166,54 @@ static void test_lcm_duplicate_late_out_of_order_counted(void **state)
     assert_int_equal(g_col.cnt.n_frames, 2);
 }
 
+/* Found by fuzz_assembly (tests/fuzz/regressions/assembly/same-time-sweeps): two sweep ids with one sweep
+ * time both pending; the 2D messages cannot tell them apart, and the frames left with equal times. */
+static void test_lcm_second_sweep_with_same_time_is_duplicate(void **state)
+{
+    good_box3d_t b = car(10, 1, 5.0f);
+    good_frame_t f;
+    good_collector_info_t info;
+    (void)state;
+    assert_int_equal(send3d(3000000, 5, &b, 1, 0), GOOD_OK);
+    assert_int_equal(send3d(3000000, 6, &b, 1, 1), GOOD_ERR_RANGE);
+    assert_int_equal(g_col.cnt.drop_duplicate, 1);
+    assert_int_equal(g_col.cnt.rx_messages, 2);
+    assert_true(pop(1000000, &f, &info)); /* timed out: sweep 5, alone */
+    assert_int_equal(info.sweep_id, 5);
+    assert_false(pop(2000000, &f, &info));
+    assert_int_equal(send3d(3000000, 7, &b, 1, 2000001), GOOD_ERR_RANGE); /* the time of the sweep that left */
+    assert_int_equal(g_col.cnt.drop_late, 1);
+    assert_int_equal(g_col.cnt.n_frames, 1);
+}
+
+/* The sensor clock jumping back by more than resync_us restarts the collector (pending inputs counted);
+ * within it, an older sweep is late. */
+static void test_lcm_clock_jump_back_resyncs(void **state)
+{
+    good_box3d_t b = car(10, 1, 5.0f);
+    good_box2d_t d = img(100);
+    good_frame_t f;
+    good_collector_info_t info;
+    (void)state;
+    assert_int_equal(g_ccfg.resync_us, 1000000);
+    assert_int_equal(send3d(5000000, 1, &b, 1, 0), GOOD_OK);
+    assert_true(pop(100000, &f, &info)); /* timed out */
+    assert_int_equal(send3d(5100000, 2, &b, 1, 100001), GOOD_OK); /* pending when the clock jumps */
+    assert_int_equal(send2d(5200000, 0, &d, 1, 100002), GOOD_OK); /* queued, waiting for its sweep */
+    assert_int_equal(send3d(4500000, 3, &b, 1, 100003), GOOD_ERR_RANGE); /* 0.5 s back: late */
+    assert_int_equal(g_col.cnt.drop_late, 1);
+    assert_int_equal(send3d(1000000, 4, &b, 1, 100004), GOOD_OK); /* 4 s back: a new timeline */
+    assert_int_equal(g_col.cnt.n_time_resets, 1);
+    assert_int_equal(g_col.cnt.drop_overflow, 1);     /* sweep 2 */
+    assert_int_equal(g_col.cnt.drop_unmatched_2d, 1); /* the queued image */
+    assert_int_equal(send2d(1000000, 0, &d, 1, 100005), GOOD_OK);
+    assert_int_equal(send2d(1000000, 1, &d, 1, 100006), GOOD_OK);
+    assert_true(pop(100007, &f, &info));
+    assert_int_equal(info.sweep_id, 4);
+    assert_int_equal(info.reason, GOOD_EMIT_COMPLETE);
+    assert_int_equal(g_col.cnt.n_frames, 2);
+}
+
 static void test_lcm_points_chunks_assembled_in_any_order(void **state)
 {
     static float pts[5000 * 4];
@@ -564,6 +612,8 @@ int main(void)
         cmocka_unit_test_setup(test_lcm_roundtrip_det3d_det2d_bit_exact, setup),
         cmocka_unit_test_setup(test_lcm_missing_camera_timeout_fuses_without_it, setup),
         cmocka_unit_test_setup(test_lcm_duplicate_late_out_of_order_counted, setup),
+        cmocka_unit_test_setup(test_lcm_second_sweep_with_same_time_is_duplicate, setup),
+        cmocka_unit_test_setup(test_lcm_clock_jump_back_resyncs, setup),
         cmocka_unit_test_setup(test_lcm_points_chunks_assembled_in_any_order, setup),
         cmocka_unit_test_setup(test_lcm_points_incomplete_frame_fused_without_points, setup),
         cmocka_unit_test_setup(test_lcm_bad_payloads_dropped_and_counted, setup),

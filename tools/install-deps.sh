@@ -25,6 +25,8 @@ host_pkgs=(build-essential cmake ninja-build pkg-config git python3 python3-venv
   qemu-user qemu-user-static gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
 # the CAN round-trip test (tests/can_vm): a VM with Debian's kernel, a busybox initramfs
 host_pkgs+=(qemu-system-x86 busybox-static)
+# reliability (issue 8): libFuzzer harnesses, static analysis, worst-case time
+host_pkgs+=(clang clang-tidy cppcheck libclang-rt-14-dev llvm valgrind)
 cross_pkgs=()
 for a in arm64 armhf; do
   cross_pkgs+=(libnlopt-dev:$a libccd-dev:$a libcmocka-dev:$a libglib2.0-dev:$a)

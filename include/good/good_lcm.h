@@ -98,7 +98,7 @@ typedef struct good_lcm_counters {
     uint64_t drop_invalid;         /**< failed decode or message validation */
     uint64_t drop_unknown_channel; /**< a channel ingest does not know */
     uint64_t drop_late;            /**< older than the last emitted frame (3D, 2D, points) */
-    uint64_t drop_duplicate;       /**< a second 3D message of a sweep, a second 2D of a camera for a frame, a repeated chunk */
+    uint64_t drop_duplicate;       /**< a second 3D message of a sweep (or of another sweep with a pending sweep's time), a second 2D of a camera for a frame, a repeated chunk */
     uint64_t n_out_of_order;       /**< accepted although older than the newest pending frame */
     uint64_t drop_unmatched_2d;    /**< 2D messages that no sweep claimed (evicted from the queue) */
     uint64_t drop_overflow;        /**< pending frames evicted unfused (push without pop) */
@@ -111,6 +111,8 @@ typedef struct good_lcm_counters {
     uint64_t n_points_incomplete;  /**< emitted frames whose started scan was incomplete (fused without points) */
     uint64_t drop_points_invalid;  /**< non-finite points dropped from scans */
     uint64_t n_calib;              /**< valid calibration messages */
+    uint64_t n_time_resets;        /**< sensor clock jumps back beyond resync_us (the pending inputs then went
+                                        to drop_overflow, drop_points_orphan and drop_unmatched_2d) */
 } good_lcm_counters_t;
 
 /** Frame assembly parameters. */
@@ -121,6 +123,9 @@ typedef struct good_collector_config {
     int64_t timeout_us;     /**< after this (us, receive clock) from the 3D message, the frame is fused with what came, > 0 */
     uint8_t n_slots;        /**< pending frames, 1..GOOD_LCM_MAX_SLOTS */
     uint32_t max_points;    /**< points per scan kept (the rest are dropped), 0..GOOD_LCM_MAX_CHUNKS*GOOD_LCM_CHUNK_POINTS */
+    int64_t resync_us;      /**< a 3D message older than the last emitted sweep by more than this (us) is the sensor
+                                 clock jumping back: the pending inputs are dropped (counted), the collector starts
+                                 over from it (n_time_resets). Within it, such a message is late. 0: never; >= 0 */
 } good_collector_config_t;
 
 /** A 2D message as stored (one camera, one image). */
@@ -174,7 +179,7 @@ typedef struct good_collector {
 /** Bytes of points workspace for a config (n_slots regions of max_points x 4 floats). */
 #define GOOD_COLLECTOR_WORKSPACE_BYTES(n_slots, max_points) ((size_t)(n_slots) * (size_t)(max_points) * 16u)
 
-/** @brief Defaults: 1 camera, window 50 ms, offsets 0, timeout 80 ms, 2 slots, 131072 points. */
+/** @brief Defaults: 1 camera, window 50 ms, offsets 0, timeout 80 ms, 2 slots, 131072 points, resync 1 s. */
 void good_collector_config_default(good_collector_config_t *cfg);
 /** @brief Bytes of workspace good_collector_init needs for cfg. */
 size_t good_collector_workspace_bytes(const good_collector_config_t *cfg);

@@ -178,11 +178,12 @@ good_status_t good_add_collect(good_add_state_t *st, const good_add_camera_t *ca
 /* camera centre C and the ray A^-1 (u, v, 1) of M = [A | m] (double: A can be badly scaled) */
 static bool camera_ray(const float *M, float u, float v, double C[3], double d[3])
 {
-    const double a = M[0], b = M[1], c = M[2], e = M[4], f = M[5], g = M[6], h = M[8], k = M[9], l = M[10];
+    const double a = (double)M[0], b = (double)M[1], c = (double)M[2], e = (double)M[4], f = (double)M[5],
+                 g = (double)M[6], h = (double)M[8], k = (double)M[9], l = (double)M[10];
     const double det = a * (f * l - g * k) - b * (e * l - g * h) + c * (e * k - f * h);
     double inv[9];
-    const double m[3] = {M[3], M[7], M[11]};
-    const double pix[3] = {u, v, 1.0};
+    const double m[3] = {(double)M[3], (double)M[7], (double)M[11]};
+    const double pix[3] = {(double)u, (double)v, 1.0};
     int r;
     if (!(fabs(det) > 1e-12)) {
         return false;
@@ -257,7 +258,7 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
     }
     t = ((double)ground_z(NULL, plane, (float)C[0], (float)C[1]) - C[2]) / d[2];
     for (it = 0; it < 4 && ground != NULL && t > 0.0; it++) { /* follow the grid's ground */
-        const double zg = good_ground_z(ground, (float)(C[0] + t * d[0]), (float)(C[1] + t * d[1]));
+        const double zg = (double)good_ground_z(ground, (float)(C[0] + t * d[0]), (float)(C[1] + t * d[1]));
         t = (zg - C[2]) / d[2];
     }
     gx = (float)(C[0] + t * d[0]);

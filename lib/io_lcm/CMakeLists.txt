@@ -23,6 +23,10 @@ target_include_directories(good_lcm_types PUBLIC ${_gen})
 target_include_directories(good_lcm_types SYSTEM PUBLIC ${LCM_INCLUDE_DIRS})
 target_compile_options(good_lcm_types PRIVATE -w)
 set_target_properties(good_lcm_types PROPERTIES C_EXTENSIONS ON POSITION_INDEPENDENT_CODE ON)
+if(GOOD_FUZZ)
+  # per-element array loops of the generated codec: comparison tracing there was 3/4 of fuzz_lcm's time
+  target_compile_options(good_lcm_types PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 
 good_stage(io_lcm SOURCES collector.c io_lcm.c DEPS good_lcm_types PkgConfig::LCM m)
 target_link_libraries(good_io_lcm PUBLIC good_pipeline PkgConfig::LCM PRIVATE good_lcm_types)

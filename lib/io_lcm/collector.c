@@ -32,6 +32,7 @@ void good_collector_config_default(good_collector_config_t *cfg)
     cfg->timeout_us = 80000;
     cfg->n_slots = 2;
     cfg->max_points = GOOD_LCM_MAX_CHUNKS * GOOD_LCM_CHUNK_POINTS;
+    cfg->resync_us = 1000000;
 }
 
 size_t good_collector_workspace_bytes(const good_collector_config_t *cfg)
@@ -46,7 +47,7 @@ good_status_t good_collector_init(good_collector_t *c, const good_collector_conf
     memset(c, 0, sizeof *c);
     if (cfg->n_cameras > GOOD_MAX_CAMERAS || cfg->window_us < 0 || cfg->timeout_us <= 0 || cfg->n_slots < 1u ||
         cfg->n_slots > GOOD_LCM_MAX_SLOTS ||
-        cfg->max_points > (uint32_t)GOOD_LCM_MAX_CHUNKS * GOOD_LCM_CHUNK_POINTS) {
+        cfg->max_points > (uint32_t)GOOD_LCM_MAX_CHUNKS * GOOD_LCM_CHUNK_POINTS || cfg->resync_us < 0) {
         return GOOD_ERR_INVAL;
     }
     if (good_collector_workspace_bytes(cfg) > 0u &&
@@ -135,6 +136,33 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
     return free_sl;
 }
 
+/* The sensor clock jumped back: every pending input is of the old timeline (dropped, counted). */
+static void time_reset(good_collector_t *c)
+{
+    uint8_t s, cam, q;
+    for (s = 0; s < c->cfg->n_slots; s++) {
+        good_collector_slot_t *sl = &c->slot[s];
+        if (sl->open) {
+            if (sl->has3d) {
+                c->cnt.drop_overflow++;
+            } else {
+                c->cnt.drop_points_orphan++;
+            }
+            sl->open = false;
+        }
+    }
+    for (cam = 0; cam < c->cfg->n_cameras; cam++) {
+        for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
+            if (c->queue[cam][q].used) {
+                c->queue[cam][q].used = false;
+                c->cnt.drop_unmatched_2d++;
+            }
+        }
+    }
+    c->have_emitted = false;
+    c->cnt.n_time_resets++;
+}
+
 static bool is_late(const good_collector_t *c, int64_t t_us)
 {
     return c->have_emitted && t_us <= c->last_t_us;
@@ -176,6 +204,9 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
     uint8_t s, cam;
     GOOD_ASSERT_OR_RETURN(c != NULL && c->cfg != NULL && (boxes != NULL || n == 0u), GOOD_ERR_INVAL);
     c->cnt.rx_messages++;
+    if (c->have_emitted && c->cfg->resync_us > 0 && t_us < c->last_t_us - c->cfg->resync_us) {
+        time_reset(c);
+    }
     if (is_late(c, t_us) || (c->have_emitted && sweep_id == c->last_sweep_id)) {
         if (sweep_id == c->last_sweep_id) {
             c->cnt.drop_duplicate++;
@@ -188,6 +219,13 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
     if (sl != NULL && sl->has3d) {
         c->cnt.drop_duplicate++;
         return GOOD_ERR_RANGE;
+    }
+    /* another sweep with the same time: the 2D messages could not tell them apart (found by fuzz_assembly) */
+    for (s = 0; s < c->cfg->n_slots; s++) {
+        if (c->slot[s].open && c->slot[s].has3d && c->slot[s].t_us == t_us) {
+            c->cnt.drop_duplicate++;
+            return GOOD_ERR_RANGE;
+        }
     }
     for (s = 0; s < c->cfg->n_slots; s++) {
         if (c->slot[s].open && c->slot[s].has3d && c->slot[s].t_us > t_us) {
