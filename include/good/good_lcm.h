@@ -92,7 +92,11 @@ typedef enum good_emit_reason {
     GOOD_EMIT_FLUSH = 3     /**< good_collector_flush (end of a log) */
 } good_emit_reason_t;
 
-/** Ingest counters (running totals; every dropped input ends in one of them). */
+/** Ingest counters (running totals; every dropped input ends in one of them). After the last flush:
+ *   accepted 3D messages = n_frames + drop_overflow
+ *   accepted 2D messages = (cameras present, summed over the emitted frames) + drop_unmatched_2d + drop_2d_in_evicted
+ * (accepted: the push returned GOOD_OK or GOOD_NOTE_TRUNCATED; a refused one is in drop_invalid, drop_late or
+ * drop_duplicate). */
 typedef struct good_lcm_counters {
     uint64_t rx_messages;          /**< payloads given to ingest / push */
     uint64_t drop_invalid;         /**< failed decode or message validation */
@@ -100,7 +104,8 @@ typedef struct good_lcm_counters {
     uint64_t drop_late;            /**< older than the last emitted frame (3D, 2D, points) */
     uint64_t drop_duplicate;       /**< a second 3D message of a sweep (or of another sweep with a pending sweep's time), a second 2D of a camera for a frame, a repeated chunk */
     uint64_t n_out_of_order;       /**< accepted although older than the newest pending frame */
-    uint64_t drop_unmatched_2d;    /**< 2D messages that no sweep claimed (evicted from the queue) */
+    uint64_t drop_unmatched_2d;    /**< 2D messages that no sweep claimed (evicted from the queue, or left in it at
+                                        the end of input: good_collector_flush) */
     uint64_t drop_overflow;        /**< pending frames evicted unfused (push without pop) */
     uint64_t drop_points_orphan;   /**< points of a sweep whose 3D message never came */
     uint64_t drop_capacity;        /**< boxes over GOOD_MAX_BOXES_3D / _2D in one message (the lowest scores) */
@@ -111,6 +116,7 @@ typedef struct good_lcm_counters {
     uint64_t n_points_incomplete;  /**< emitted frames whose started scan was incomplete (fused without points) */
     uint64_t drop_points_invalid;  /**< non-finite points dropped from scans */
     uint64_t n_calib;              /**< valid calibration messages */
+    uint64_t drop_2d_in_evicted;   /**< 2D messages that had joined a frame evicted unfused (drop_overflow) */
     uint64_t n_time_resets;        /**< sensor clock jumps back beyond resync_us (the pending inputs then went
                                         to drop_overflow, drop_points_orphan and drop_unmatched_2d) */
 } good_lcm_counters_t;
@@ -219,7 +225,8 @@ good_status_t good_collector_push_points(good_collector_t *c, int64_t t_us, int6
  */
 good_status_t good_collector_pop(good_collector_t *c, int64_t now_us, good_frame_t *frame,
                                  good_collector_info_t *info, bool *ready);
-/** @brief Like pop, but any pending frame with its 3D message is ready (end of input). */
+/** @brief Like pop, but any pending frame with its 3D message is ready (end of input). When none is left, the
+ *         2D messages still queued are counted in drop_unmatched_2d and points-only scans in drop_points_orphan. */
 good_status_t good_collector_flush(good_collector_t *c, good_frame_t *frame, good_collector_info_t *info,
                                    bool *ready);
 /** @brief The running counters. */

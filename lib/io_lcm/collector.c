@@ -100,6 +100,15 @@ static size_t slot_index(const good_collector_t *c, const good_collector_slot_t 
     return (size_t)(sl - c->slot);
 }
 
+static uint32_t popcount32(uint32_t v)
+{
+    uint32_t n = 0;
+    for (; v != 0u; v &= v - 1u) {
+        n++;
+    }
+    return n;
+}
+
 /* A free slot; when there is none, the oldest is evicted unfused (counted). */
 static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
 {
@@ -119,6 +128,7 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
         free_sl = oldest;
         if (oldest->has3d) {
             c->cnt.drop_overflow++;
+            c->cnt.drop_2d_in_evicted += popcount32(oldest->cam_mask);
         } else {
             c->cnt.drop_points_orphan++;
         }
@@ -145,6 +155,7 @@ static void time_reset(good_collector_t *c)
         if (sl->open) {
             if (sl->has3d) {
                 c->cnt.drop_overflow++;
+                c->cnt.drop_2d_in_evicted += popcount32(sl->cam_mask);
             } else {
                 c->cnt.drop_points_orphan++;
             }
@@ -513,6 +524,23 @@ static good_status_t pop_impl(good_collector_t *c, bool flush, int64_t now_us, g
         }
     }
     if (oldest == NULL) {
+        if (flush) { /* end of input: what no frame will claim is counted */
+            uint8_t cam, q;
+            for (cam = 0; cam < c->cfg->n_cameras; cam++) {
+                for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
+                    if (c->queue[cam][q].used) {
+                        c->queue[cam][q].used = false;
+                        c->cnt.drop_unmatched_2d++;
+                    }
+                }
+            }
+            for (s = 0; s < c->cfg->n_slots; s++) {
+                if (c->slot[s].open) { /* points only */
+                    c->slot[s].open = false;
+                    c->cnt.drop_points_orphan++;
+                }
+            }
+        }
         return GOOD_OK;
     }
     want = c->cfg->n_cameras >= 32u ? 0xffffffffu : ((1u << c->cfg->n_cameras) - 1u);

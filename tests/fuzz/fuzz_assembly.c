@@ -14,7 +14,8 @@
  *   - every push counts once in rx_messages; a refused one in exactly one drop counter, an accepted one in none;
  *   - frames leave in increasing sweep time (until a clock jump back resets the collector), within the capacities, with finite points only, and only the
  *     configured cameras present;
- *   - after the final flush, every accepted 3D message left as a frame or is counted as an overflow.
+ *   - after the final flush, every accepted 3D message left as a frame or is counted as an overflow, and every
+ *     accepted 2D message joined an emitted frame or is counted (unmatched, or in an evicted frame).
  */
 #include <math.h>
 #include <stdbool.h>
@@ -38,7 +39,7 @@ typedef struct run {
     uint64_t resets;
     bool emitted;
     int64_t last_t;
-    uint64_t accepted3d;
+    uint64_t accepted3d, accepted2d, cams_emitted;
 } run_t;
 
 static uint64_t drops(const good_lcm_counters_t *k)
@@ -78,6 +79,9 @@ static void check_frame(run_t *r, const good_frame_t *fr, const good_collector_i
         FZ_CHECK(!fr->cam[k].present || k < g_cfg.n_cameras);
     }
     FZ_CHECK((info->cameras_present >> g_cfg.n_cameras) == 0u);
+    for (k = 0; k < g_cfg.n_cameras; k++) {
+        r->cams_emitted += (info->cameras_present >> k) & 1u;
+    }
 }
 
 int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
@@ -86,7 +90,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     uint8_t hdr[4];
     int8_t off[2];
     int64_t rx = 0, t = 1000000, sweep = 0;
-    run_t r = {0, false, 0, 0};
+    run_t r = {0, false, 0, 0, 0, 0};
     good_frame_t fr;
     good_collector_info_t info;
     bool ready;
@@ -142,6 +146,9 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
             }
             st = good_collector_push_det2d(&g_col, (uint8_t)(cam % 4u), t + dt, g_b2, n, rx);
             check_push(st, &before);
+            if (st != GOOD_ERR_RANGE) {
+                r.accepted2d++;
+            }
             break;
         }
         case 2: {
@@ -186,6 +193,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     {
         const good_lcm_counters_t *e = good_collector_counters(&g_col);
         FZ_CHECK(r.accepted3d == e->n_frames + e->drop_overflow);
+        FZ_CHECK(r.accepted2d == r.cams_emitted + e->drop_unmatched_2d + e->drop_2d_in_evicted);
     }
     return 0;
 }
