@@ -54,6 +54,7 @@ static good_fuser_config_t g_fcfg;
 static good_fuser_t g_fuser;
 static good_track_config_t g_tcfg;
 static good_track_state_t g_tracker;
+static good_calib_t g_calib_used; /* the calibration the fuser runs with */
 static good_collector_config_t g_ccfg;
 static good_collector_t g_col;
 static good_lcm_io_t g_io;
@@ -110,7 +111,7 @@ int main(int argc, char **argv)
     lcm_t *lcm;
     void *fuser_ws, *col_ws;
     size_t fuser_ws_bytes;
-    uint32_t calib_seq = 0;
+    uint32_t calib_seq = 0, seen_seq = 0, calib_refused = 0;
     uint64_t frames = 0, objects = 0, gaps = 0, publish_errors = 0;
     uint64_t heap_calls = 0, heap_iters = 0;
     int64_t last_sweep = -1, t_start;
@@ -175,17 +176,31 @@ int main(int argc, char **argv)
             break; /* a signal interrupts the wait: the clean way out */
         }
         calib = good_lcm_io_calib(&g_io, &seq);
-        if (calib != NULL && seq != calib_seq) {
-            /* a new calibration: (re)initialise (allocates in NLopt's create: not the per-frame path) */
+        if (calib != NULL && seq != seen_seq) {
+            seen_seq = seq;
+            /* a new calibration: re-initialise the fuser (no heap: NLopt's allocations go to the refine
+             * arena). One the fuser refuses leaves the previous one in use (counted); the tracks stay. */
             if (calib_seq != 0u) good_fuser_deinit(&g_fuser);
-            if (good_fuser_init(&g_fuser, &g_fcfg, calib) < 0 ||
-                good_fuser_set_workspace(&g_fuser, fuser_ws, fuser_ws_bytes) < 0 ||
-                good_track_init(&g_tracker, &g_tcfg) < 0) {
-                fprintf(stderr, "good-node: calibration refused by the fuser\n");
-                break;
+            if (good_fuser_init(&g_fuser, &g_fcfg, calib) >= 0 &&
+                good_fuser_set_workspace(&g_fuser, fuser_ws, fuser_ws_bytes) >= 0) {
+                g_calib_used = *calib;
+                g_ccfg.n_cameras = calib->n_cameras;
+                if (calib_seq == 0u && good_track_init(&g_tracker, &g_tcfg) < 0) {
+                    fprintf(stderr, "good-node: bad tracker settings\n");
+                    break;
+                }
+                calib_seq = seq;
+            } else if (calib_seq != 0u && good_fuser_init(&g_fuser, &g_fcfg, &g_calib_used) >= 0 &&
+                       good_fuser_set_workspace(&g_fuser, fuser_ws, fuser_ws_bytes) >= 0) {
+                calib_refused++;
+                fprintf(stderr, "good-node: calibration %u refused by the fuser: the previous one stays\n", seq);
+            } else {
+                calib_refused++;
+                fprintf(stderr, "good-node: calibration %u refused by the fuser (waiting for a valid one)\n", seq);
+                if (calib_seq != 0u) {
+                    break; /* the previous one no longer initialises: not expected */
+                }
             }
-            g_ccfg.n_cameras = calib->n_cameras;
-            calib_seq = seq;
         }
         while (ready && calib_seq != 0u) {
             size_t n = 0, nt = 0;
@@ -251,14 +266,15 @@ int main(int argc, char **argv)
         }
         printf("good-node: %llu frames, %llu objects, sweep id gaps %llu, pending at stop %llu, publish errors %llu\n"
                "good-node: rx %llu, invalid %llu, late %llu, duplicate %llu, unmatched 2D %llu, overflow %llu, "
-               "timeout %llu, cameras missing %llu, points incomplete %llu\n",
+               "timeout %llu, cameras missing %llu, points incomplete %llu, clock resets %llu, calibrations refused %u\n",
                (unsigned long long)frames, (unsigned long long)objects, (unsigned long long)gaps,
                (unsigned long long)unfused, (unsigned long long)publish_errors,
                (unsigned long long)c->rx_messages, (unsigned long long)c->drop_invalid,
                (unsigned long long)c->drop_late, (unsigned long long)c->drop_duplicate,
                (unsigned long long)c->drop_unmatched_2d,
                (unsigned long long)(c->drop_overflow + c->drop_points_orphan), (unsigned long long)c->n_timeout,
-               (unsigned long long)c->n_cameras_missing, (unsigned long long)c->n_points_incomplete);
+               (unsigned long long)c->n_cameras_missing, (unsigned long long)c->n_points_incomplete,
+               (unsigned long long)c->n_time_resets, calib_refused);
 #ifdef GOOD_NODE_HEAP_GUARD
         printf("good-node: heap calls after %d warm-up frames: %llu in %llu loop iterations "
                "(lcm_handle_timeout + ingest + fuse + track + lcm_publish)\n",

@@ -247,6 +247,19 @@ static void test_pipeline_bad_calibration_rejected(void **state)
     c = g_calib;
     c.cam[0].T_cam_lidar.t[1] = NAN;
     assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_RANGE);
+    {
+        int e;
+        c = g_calib; /* an extrinsic "rotation" scaled by 2 (replay fault calib-bad) */
+        for (e = 0; e < 9; e++) c.cam[1].T_cam_lidar.R[e] *= 2.0f;
+        assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_RANGE);
+        c = g_calib; /* mirrored: orthonormal, det -1 */
+        for (e = 0; e < 3; e++) c.cam[0].T_cam_lidar.R[3 + e] = -c.cam[0].T_cam_lidar.R[3 + e];
+        assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_RANGE);
+        c = g_calib; /* 5e-4 off orthonormal still passes (float round-off of composed transforms) */
+        c.cam[0].T_cam_lidar.R[0] *= 1.0005f;
+        assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_OK);
+        good_fuser_deinit(&f);
+    }
     c = g_calib;
     c.n_cameras = GOOD_MAX_CAMERAS + 1;
     assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_CAPACITY);

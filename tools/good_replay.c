@@ -5,18 +5,26 @@
  *   good-replay IN.lcmlog OUT.lcmlog [stage switches, as good-kitti] [--det3d NAME]
  *               [--realtime] [--progress] [--timings] [--cameras N] [--window-us W] [--timeout-us T]
  *               [--can-log FILE] [--can IFACE] [--can-fd] (CAN output of the objects, tools/can_out.h)
+ *               [--fault SPEC]... (fault injection, tools/lcm_fault.h) [--check]
  *
  * Reads the log's events in order and gives each to the io_lcm binding with
  * the event's timestamp as its receive time (so the frame assembly, timeouts
  * included, is the same on every run), fuses every frame the collector
  * emits, runs the tracker after the fuser (--no-track: off), and writes the
  * objects (GOOD_OBJECTS) and diagnostics (GOOD_DIAG) to OUT, with the
- * calibration events copied through. Deterministic: the same log gives the
+ * calibration events the fuser took copied through. Deterministic: the same log gives the
  * same output bytes; --timings adds the stage timings to the diagnostics
  * (which then differ run to run). As fast as it can; --realtime paces the
  * events at their recorded times. A throughput summary (frames per second,
  * share of time in read, decode, fusion, encode + write) goes to stderr.
  * --det3d NAME selects that detector's defaults, as in good-kitti.
+ * --fault SPEC (repeatable) rewrites the event stream before the ingest: camera or LiDAR
+ * dropout, late or out-of-order 2D messages, sensor time jumps, a calibration change, an
+ * all-NaN sweep (tools/lcm_fault.h). --check verifies, and prints, that nothing was lost
+ * and the fusion path stayed off the heap: every frame's accounting identities (fuser and
+ * tracker), every accepted 3D and 2D message fused or counted (good_lcm.h), and zero heap
+ * calls inside ingest, frame assembly, fuser and tracker (the heap guard of tests/support);
+ * exit 1 if one fails.
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime, nanosleep */
 #include <lcm/eventlog.h>
@@ -31,6 +39,8 @@
 #include "good/good_track.h"
 #include "can_out.h"
 #include "fuse_cli.h"
+#include "heap_guard.h"
+#include "lcm_fault.h"
 
 static int64_t clock_us(void *ctx)
 {
@@ -51,8 +61,16 @@ typedef struct replay {
     good_lcm_io_t io;
     void *fuser_ws, *col_ws;
     uint32_t calib_seq;     /* the calibration the fuser was initialised with (0: none yet) */
+    good_calib_t calib_used; /* ... and its values */
+    uint32_t calib_tried;   /* the last calibration given to use_calib */
+    uint64_t calib_refused; /* calibrations the fuser refused */
     bool timings;
+    bool check;             /* --check */
+    lcm_fault_t fault;      /* --fault */
     lcm_eventlog_t *out;
+    /* --check: message accounting and the heap of the fusion path */
+    uint64_t acc3d, acc2d, cams_fused, heap_calls, check_failures;
+    int64_t last_event_ts;
     /* totals */
     uint64_t frames, objects, no_calib, fuse_errors, scans;
     good_fuse_stats_t tot;   /* a few summed fields */
@@ -73,33 +91,62 @@ static int put(replay_t *r, int64_t ts, const char *ch, const void *data, size_t
     return lcm_eventlog_write_event(r->out, &ev) == 0 ? 0 : -1;
 }
 
-/* (Re)initialise the fuser and the tracker for a new calibration. */
+/* (Re)initialise the fuser for a new calibration (the tracker only at the first: the tracks, in the LiDAR
+ * frame, stay valid). A calibration the fuser refuses leaves the previous one in use (counted). */
 static int use_calib(replay_t *r, const good_calib_t *calib, uint32_t seq)
 {
     good_status_t st;
-    size_t ws_bytes;
-    if (r->calib_seq != 0u) {
-        good_fuser_deinit(&r->fuser);
-    }
-    if ((st = good_fuser_init(&r->fuser, &r->opt.cfg, calib)) < 0) {
-        fprintf(stderr, "good-replay: good_fuser_init: %s\n", good_status_str(st));
-        return -1;
-    }
-    ws_bytes = good_fuser_workspace_bytes(&r->opt.cfg);
+    size_t ws_bytes = good_fuser_workspace_bytes(&r->opt.cfg);
     if (r->fuser_ws == NULL && ws_bytes > 0u && posix_memalign(&r->fuser_ws, 16, ws_bytes) != 0) {
         r->fuser_ws = NULL;
     }
-    if (r->fuser_ws == NULL || (st = good_fuser_set_workspace(&r->fuser, r->fuser_ws, ws_bytes)) < 0) {
-        fprintf(stderr, "good-replay: fuser workspace of %zu bytes refused\n", ws_bytes);
+    if (r->fuser_ws == NULL) {
+        fprintf(stderr, "good-replay: no fuser workspace (%zu bytes)\n", ws_bytes);
         return -1;
     }
-    if (r->opt.track && (st = good_track_init(&r->tracker, &r->opt.track_cfg)) < 0) {
+    if (r->calib_seq != 0u) {
+        good_fuser_deinit(&r->fuser);
+    }
+    if ((st = good_fuser_init(&r->fuser, &r->opt.cfg, calib)) < 0 ||
+        (st = good_fuser_set_workspace(&r->fuser, r->fuser_ws, ws_bytes)) < 0) {
+        r->calib_refused++;
+        fprintf(stderr, "good-replay: calibration %u refused by the fuser (%s)%s\n", seq, good_status_str(st),
+                r->calib_seq != 0u ? ": the previous one stays" : "");
+        if (r->calib_seq == 0u) {
+            return 0; /* frames wait for a valid calibration (counted as before a calibration) */
+        }
+        if (good_fuser_init(&r->fuser, &r->opt.cfg, &r->calib_used) < 0 ||
+            good_fuser_set_workspace(&r->fuser, r->fuser_ws, ws_bytes) < 0) {
+            return -1;
+        }
+        return 0;
+    }
+    if (r->opt.track && r->calib_seq == 0u && (st = good_track_init(&r->tracker, &r->opt.track_cfg)) < 0) {
         fprintf(stderr, "good-replay: good_track_init: %s\n", good_status_str(st));
         return -1;
     }
     r->ccfg.n_cameras = calib->n_cameras; /* the collector waits for the cameras of this calibration */
+    r->calib_used = *calib;
     r->calib_seq = seq;
     return 0;
+}
+
+/* The accounting identities of good_pipeline.h for one frame. */
+static bool fuse_identities_hold(const good_fuse_stats_t *s, const good_frame_t *f)
+{
+    size_t n2 = 0;
+    int c;
+    for (c = 0; c < GOOD_MAX_CAMERAS; c++) {
+        n2 += f->cam[c].n_boxes;
+    }
+    return s->n_in_3d == f->n_boxes3d && s->n_in_2d == n2 &&
+           s->n_in_3d == s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity + s->n_refined +
+                             s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_deleted + s->drop_3d_output &&
+           s->n_in_2d == s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity + s->drop_2d_camera +
+                             s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d &&
+           s->n_unmatched_2d == s->n_added + s->add_off + s->add_ineligible + s->add_explained + s->add_horizon +
+                                    s->add_no_points + s->add_duplicate + s->add_capacity &&
+           s->n_out == s->n_refined + s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_added;
 }
 
 /* One emitted frame: fuse, the post-fuser steps, encode, write. */
@@ -114,11 +161,17 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     size_t n = 0, len;
     int64_t t0, t1, t2, t3;
     good_status_t st;
+    if (r->check) {
+        r->cams_fused += (uint64_t)__builtin_popcount(info->cameras_present);
+    }
     if (r->calib_seq == 0u) {
         r->no_calib++; /* nothing to fuse with before the first calibration */
         return 0;
     }
     t0 = clock_us(NULL);
+    if (r->check) {
+        good_heap_guard_begin();
+    }
     st = good_fuser_step(&r->fuser, f, fused, GOOD_MAX_OBJECTS, &n, &s);
     t1 = clock_us(NULL);
     if (st < 0) {
@@ -129,10 +182,25 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     /* ---- post-fuser steps: the tracker (tracked boxes replace their detections); CAN output goes here ---- */
     if (st >= 0 && r->opt.track) {
         size_t nt = 0;
+        good_track_stats_t tst;
         if (good_track_step(&r->tracker, f->t_us, fused, n, NULL, tracked, sizeof tracked / sizeof tracked[0], &nt,
-                            NULL) >= 0) {
+                            &tst) >= 0) {
+            if (r->check && (tst.n_in != n || tst.n_in != tst.drop_invalid + tst.drop_class + tst.drop_capacity +
+                                                           tst.drop_output + tst.n_out_confirmed +
+                                                           tst.n_out_tentative + tst.n_out_untracked)) {
+                fprintf(stderr, "good-replay: check: frame %lld: tracker accounting broken\n", (long long)f->t_us);
+                r->check_failures++;
+            }
             objs = tracked;
             n = nt;
+        }
+    }
+    if (r->check) {
+        const good_heap_counts_t hc = good_heap_guard_end();
+        r->heap_calls += good_heap_calls(&hc);
+        if (st < 0 || !fuse_identities_hold(&s, f)) {
+            fprintf(stderr, "good-replay: check: frame %lld: fuser accounting broken\n", (long long)f->t_us);
+            r->check_failures++;
         }
     }
     if (st >= 0 && can_out_frame(&r->can, objs, n, f->t_us) < 0) {
@@ -178,14 +246,60 @@ static int drain(replay_t *r, int64_t now, bool flush, int64_t ts)
     good_collector_info_t info;
     bool ready = true;
     while (ready) {
+        if (r->check) {
+            good_heap_guard_begin();
+        }
         if (flush) {
             (void)good_collector_flush(&r->col, &f, &info, &ready);
         } else {
             (void)good_collector_pop(&r->col, now, &f, &info, &ready);
         }
+        if (r->check) {
+            const good_heap_counts_t hc = good_heap_guard_end();
+            r->heap_calls += good_heap_calls(&hc);
+        }
         if (ready && on_frame(r, &f, &info, ts) != 0) {
             return -1;
         }
+    }
+    return 0;
+}
+
+/* One event (after the faults): ingest, a new calibration, the frames that are ready. */
+static int process_event(void *ctx, int64_t ts, const char *channel, const void *data, size_t len)
+{
+    replay_t *r = (replay_t *)ctx;
+    good_status_t st;
+    uint32_t seq;
+    int64_t t0 = clock_us(NULL);
+    if (r->check) {
+        good_heap_guard_begin();
+    }
+    st = good_lcm_io_ingest(&r->io, channel, data, len, ts);
+    if (r->check) {
+        const good_heap_counts_t hc = good_heap_guard_end();
+        r->heap_calls += good_heap_calls(&hc);
+        if (st != GOOD_ERR_RANGE && strcmp(channel, r->io.cfg.ch_det3d) == 0) r->acc3d++;
+        if (st != GOOD_ERR_RANGE && strcmp(channel, r->io.cfg.ch_det2d) == 0) r->acc2d++;
+    }
+    r->t_decode += clock_us(NULL) - t0;
+    r->last_event_ts = ts;
+    if (strcmp(channel, r->io.cfg.ch_calib) == 0) {
+        const good_calib_t *c = good_lcm_io_calib(&r->io, &seq);
+        if (c != NULL && seq != r->calib_seq && seq != r->calib_tried) {
+            r->calib_tried = seq;
+            if (use_calib(r, c, seq) != 0) {
+                return -1;
+            }
+        }
+        /* copied through when the fuser runs with it (lcm2kitti converts the boxes with it) */
+        if (c != NULL && seq == r->calib_seq && put(r, ts, channel, data, len) != 0) {
+            return -1;
+        }
+    }
+    if (drain(r, ts, false, ts) != 0) {
+        fprintf(stderr, "good-replay: write failed\n");
+        return -1;
     }
     return 0;
 }
@@ -196,6 +310,9 @@ static void usage(void)
           "                   [--cameras N] [--window-us W] [--timeout-us T]\n", stderr);
     fuse_cli_usage(stderr);
     can_out_usage(stderr);
+    lcm_fault_usage(stderr);
+    fputs("  --check: every frame's accounting, every message fused or counted, no heap in the fusion path\n",
+          stderr);
 }
 
 int main(int argc, char **argv)
@@ -211,6 +328,7 @@ int main(int argc, char **argv)
 
     fuse_cli_init(&r->opt, argc, argv);
     can_out_init(&r->can);
+    lcm_fault_init(&r->fault);
     good_collector_config_default(&r->ccfg);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -219,6 +337,10 @@ int main(int argc, char **argv)
 #define ARG(name) (strcmp(a, name) == 0 && v != NULL && (i++, 1))
         if (k > 0) continue;
         if (k < 0) { usage(); return 2; }
+        if ((k = lcm_fault_arg(&r->fault, argc, argv, &i)) != 0) {
+            if (k < 0) { usage(); return 2; }
+            continue;
+        }
         if ((k = can_out_arg(&r->can, argc, argv, &i)) != 0) {
             if (k < 0) { usage(); return 2; }
             continue;
@@ -226,6 +348,7 @@ int main(int argc, char **argv)
         if (strcmp(a, "--realtime") == 0) realtime = 1;
         else if (strcmp(a, "--progress") == 0) progress = 1;
         else if (strcmp(a, "--timings") == 0) r->timings = true;
+        else if (strcmp(a, "--check") == 0) r->check = true;
         else if (ARG("--det3d")) (void)v; /* defaults taken by fuse_cli_init */
         else if (ARG("--cameras")) r->ccfg.n_cameras = (uint8_t)atoi(v);
         else if (ARG("--window-us")) r->ccfg.window_us = atoll(v);
@@ -276,7 +399,7 @@ int main(int argc, char **argv)
     next_progress = wall0 + 2000000;
     for (;;) {
         lcm_eventlog_event_t *ev;
-        uint32_t seq;
+        int k;
         int64_t t0 = clock_us(NULL), t1;
         ev = lcm_eventlog_read_next_event(in);
         t1 = clock_us(NULL);
@@ -298,20 +421,12 @@ int main(int argc, char **argv)
             }
         }
         last_ts = ev->timestamp;
-        t0 = clock_us(NULL);
-        (void)good_lcm_io_ingest(&r->io, ev->channel, ev->data, (size_t)ev->datalen, ev->timestamp);
-        r->t_decode += clock_us(NULL) - t0;
-        if (strcmp(ev->channel, r->io.cfg.ch_calib) == 0) {
-            const good_calib_t *c = good_lcm_io_calib(&r->io, &seq);
-            if (c != NULL && seq != r->calib_seq && use_calib(r, c, seq) != 0) {
-                return 1;
-            }
-            if (put(r, ev->timestamp, ev->channel, ev->data, (size_t)ev->datalen) != 0) {
-                return 1;
-            }
+        if (r->fault.n > 0) {
+            k = lcm_fault_feed(&r->fault, ev->timestamp, ev->channel, ev->data, (size_t)ev->datalen, process_event, r);
+        } else {
+            k = process_event(r, ev->timestamp, ev->channel, ev->data, (size_t)ev->datalen);
         }
-        if (drain(r, ev->timestamp, false, ev->timestamp) != 0) {
-            fprintf(stderr, "good-replay: write failed\n");
+        if (k != 0) {
             return 1;
         }
         lcm_eventlog_free_event(ev);
@@ -322,6 +437,12 @@ int main(int argc, char **argv)
                     (double)r->frames / s);
             next_progress += 2000000;
         }
+    }
+    if (r->fault.n > 0 && lcm_fault_finish(&r->fault, process_event, r) != 0) {
+        return 1;
+    }
+    if (r->fault.n > 0) {
+        last_ts = r->last_event_ts;
     }
     if (drain(r, 0, true, last_ts) != 0) {
         fprintf(stderr, "good-replay: write failed\n");
@@ -340,7 +461,7 @@ int main(int argc, char **argv)
                     "(of %.3f s in these steps)\n"
                     "  ingest: invalid %llu  unknown channel %llu  late %llu  duplicate %llu  out of order %llu  "
                     "unmatched 2D %llu  overflow %llu  timeout %llu  cameras missing %llu  points incomplete %llu\n"
-                    "  frames before a calibration %llu, fuser errors %llu\n",
+                    "  frames before a calibration %llu, calibrations refused %llu, fuser errors %llu, clock resets %llu\n",
                     (unsigned long long)n_events, (unsigned long long)r->frames, (unsigned long long)r->scans,
                     (unsigned long long)r->objects, wall_s, wall_s > 0.0 ? (double)r->frames / wall_s : 0.0,
                     busy > 0 ? 100.0 * (double)r->t_read / busy : 0.0,
@@ -353,12 +474,35 @@ int main(int argc, char **argv)
                     (unsigned long long)c->n_out_of_order, (unsigned long long)c->drop_unmatched_2d,
                     (unsigned long long)(c->drop_overflow + c->drop_points_orphan), (unsigned long long)c->n_timeout,
                     (unsigned long long)c->n_cameras_missing, (unsigned long long)c->n_points_incomplete,
-                    (unsigned long long)r->no_calib, (unsigned long long)r->fuse_errors);
+                    (unsigned long long)r->no_calib, (unsigned long long)r->calib_refused,
+                    (unsigned long long)r->fuse_errors, (unsigned long long)c->n_time_resets);
         }
     }
     if (!quiet) {
         can_out_print_stats(&r->can, stderr);
+        lcm_fault_print(&r->fault, stderr);
     }
+    if (r->check) {
+        const good_lcm_counters_t *c = good_collector_counters(&r->col);
+        const bool ok3 = r->acc3d == c->n_frames + c->drop_overflow;
+        const bool ok2 = r->acc2d == r->cams_fused + c->drop_unmatched_2d + c->drop_2d_in_evicted;
+        fprintf(stderr,
+                "good-replay: check: 3D messages accepted %llu = fused %llu + evicted %llu: %s\n"
+                "good-replay: check: 2D messages accepted %llu = fused %llu + unmatched %llu + in evicted frames %llu: "
+                "%s\n"
+                "good-replay: check: frames with broken accounting %llu; heap calls in ingest, assembly, fuser and "
+                "tracker %llu; clock resets %llu: %s\n",
+                (unsigned long long)r->acc3d, (unsigned long long)c->n_frames, (unsigned long long)c->drop_overflow,
+                ok3 ? "ok" : "FAILED", (unsigned long long)r->acc2d, (unsigned long long)r->cams_fused,
+                (unsigned long long)c->drop_unmatched_2d, (unsigned long long)c->drop_2d_in_evicted,
+                ok2 ? "ok" : "FAILED", (unsigned long long)r->check_failures, (unsigned long long)r->heap_calls,
+                (unsigned long long)c->n_time_resets,
+                r->check_failures == 0u && r->heap_calls == 0u ? "ok" : "FAILED");
+        if (!ok3 || !ok2 || r->check_failures != 0u || r->heap_calls != 0u) {
+            r->fuse_errors++; /* exit 1 */
+        }
+    }
+    lcm_fault_free(&r->fault);
     if (can_out_close(&r->can) < 0) {
         return 1;
     }

@@ -170,7 +170,12 @@ typedef struct good_fuser {
 /** @brief Defaults: the paper's matching and refine weights, KITTI-like score maps. */
 void good_fuser_config_default(good_fuser_config_t *cfg);
 
-/** @brief Check config and calibration; set up the stages. The config is kept by pointer. */
+/**
+ * @brief Check config and calibration; set up the stages. The config is kept by pointer.
+ * @return GOOD_OK; GOOD_ERR_RANGE for a camera with a non-finite value, a singular P, a size <= 0, or an
+ *         extrinsic R that is not a rotation (R R^T = I within 1e-3, det R > 0); GOOD_ERR_INVAL,
+ *         GOOD_ERR_CAPACITY for the config
+ */
 good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib);
 
 /** @brief Workspace bytes for the ground grid and the add stage's point buffers (0: bad config). */

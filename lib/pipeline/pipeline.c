@@ -110,8 +110,27 @@ static bool camera_ok(const good_camera_t *c)
     /* the left 3x3 of P must be invertible (a singular intrinsic matrix is rejected) */
     det = P[0] * (P[5] * P[10] - P[6] * P[9]) - P[1] * (P[4] * P[10] - P[6] * P[8]) +
           P[2] * (P[4] * P[9] - P[5] * P[8]);
-    return fabsf(det) > 1e-6f && c->width_px > 0.0f && c->height_px > 0.0f && isfinite(c->width_px) &&
-           isfinite(c->height_px);
+    if (!(fabsf(det) > 1e-6f && c->width_px > 0.0f && c->height_px > 0.0f && isfinite(c->width_px) &&
+          isfinite(c->height_px))) {
+        return false;
+    }
+    /* T_cam_lidar's R must be a rotation: R R^T = I within 1e-3, det R > 0 (a scaled or mirrored matrix is a
+     * broken calibration, not a pose) */
+    {
+        const float *R = c->T_cam_lidar.R;
+        int r, k;
+        for (r = 0; r < 3; r++) {
+            for (k = 0; k < 3; k++) {
+                const float d = R[3 * r] * R[3 * k] + R[3 * r + 1] * R[3 * k + 1] + R[3 * r + 2] * R[3 * k + 2];
+                if (!(fabsf(d - (r == k ? 1.0f : 0.0f)) <= 1e-3f)) {
+                    return false;
+                }
+            }
+        }
+        return R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                   R[2] * (R[3] * R[7] - R[4] * R[6]) >
+               0.0f;
+    }
 }
 
 good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib)
