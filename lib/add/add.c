@@ -14,7 +14,7 @@ void good_add_config_default(good_add_config_t *cfg)
     if (cfg == NULL) {
         return;
     }
-    memset(cfg, 0, sizeof *cfg);
+    (void)memset(cfg, 0, sizeof *cfg);
     /* KITTI training-set mean sizes (l, w, h) */
     cfg->size_prior[GOOD_CLASS_CAR][0] = 3.88f;
     cfg->size_prior[GOOD_CLASS_CAR][1] = 1.63f;
@@ -49,7 +49,7 @@ good_status_t good_add_init(good_add_state_t *st, const good_add_config_t *cfg, 
 {
     int c;
     GOOD_ASSERT_OR_RETURN(st != NULL && cfg != NULL, GOOD_ERR_INVAL);
-    memset(st, 0, sizeof *st);
+    (void)memset(st, 0, sizeof *st);
     if (!(cfg->explained_iou > 0.0f && cfg->explained_iou <= 1.0f) || !(cfg->nonground_m > 0.0f) ||
         !(cfg->step_m > 0.0f) || !(cfg->ground_radius_m >= 0.0f) || !(cfg->max_range_m > 0.0f) ||
         !(cfg->dup_shrink > 0.0f && cfg->dup_shrink <= 1.0f) || !(cfg->score_scale >= 0.0f && cfg->score_scale <= 1.0f) ||
@@ -138,7 +138,7 @@ good_status_t good_add_collect(good_add_state_t *st, const good_add_camera_t *ca
             if (!(u >= b->u_min && u <= b->u_max && v >= b->v_min && v <= b->v_max)) {
                 continue;
             }
-            if (isnan(hgt)) {
+            if (isnan(hgt) != 0) {
                 hgt = p[2] - ground_z(ground, plane, p[0], p[1]);
             }
             if (!(hgt > cfg->nonground_m)) {
@@ -238,7 +238,7 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
                               plane != NULL && j < st->n_cand,
                           GOOD_ERR_INVAL);
     cfg = st->cfg;
-    memset(info, 0, sizeof *info);
+    (void)memset(info, 0, sizeof *info);
     b2 = &st->box[j];
     info->outcome = GOOD_ADD_INVALID;
     if (b2->class_id < 0 || b2->class_id >= GOOD_MAX_CLASSES) {

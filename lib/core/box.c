@@ -135,7 +135,7 @@ static void homog(const float M[12], const float p[3], float h[3])
 {
     int r;
     for (r = 0; r < 3; r++) {
-        h[r] = M[4 * r + 0] * p[0] + M[4 * r + 1] * p[1] + M[4 * r + 2] * p[2] + M[4 * r + 3];
+        h[r] = M[4 * r] * p[0] + M[4 * r + 1] * p[1] + M[4 * r + 2] * p[2] + M[4 * r + 3];
     }
 }
 
@@ -195,7 +195,9 @@ good_status_t good_project_box3d(const float M_img_box[12], float w_near,
         !isfinite(width_px) || !isfinite(height_px)) {
         return GOOD_ERR_RANGE;
     }
-    (void)good_box3d_corners(b, corners);
+    if (good_box3d_corners(b, corners) < 0) { /* not reached after good_box3d_valid (clang-analyzer) */
+        return GOOD_ERR_RANGE;
+    }
     for (k = 0; k < 8; k++) {
         homog(M_img_box, corners[k], h[k]);
         if (h[k][2] >= w_near) {

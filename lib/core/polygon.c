@@ -22,7 +22,7 @@ static void sincos_f(float a, float *s, float *c)
 }
 
 /* ---- float instance ---- */
-#define R float
+#define REAL float
 #define V good_vec2_t
 #define SFX(name) name##_f
 #define L(x) ((float)(x))
@@ -31,7 +31,7 @@ static void sincos_f(float a, float *s, float *c)
 #define SINCOS sincos_f
 #define ISFINITE isfinite
 #include "polygon_impl.inc"
-#undef R
+#undef REAL
 #undef V
 #undef SFX
 #undef L
@@ -46,7 +46,7 @@ static void sincos_d(double a, double *s, double *c)
     *c = cos(a);
 }
 
-#define R double
+#define REAL double
 #define V good_vec2_d_t
 #define SFX(name) name##_d
 #define L(x) (x)
@@ -54,7 +54,7 @@ static void sincos_d(double a, double *s, double *c)
 #define FABS fabs
 #define SINCOS sincos_d
 #include "polygon_impl.inc"
-#undef R
+#undef REAL
 #undef V
 #undef SFX
 #undef L
@@ -173,10 +173,10 @@ good_status_t good_iou_3d_d(const good_box3d_d_t *a, const good_box3d_d_t *b, do
 
 static void sort_points(good_vec2_t *p, size_t n)
 {
-    size_t i, j;
+    size_t i;
     for (i = 1; i < n; i++) { /* insertion sort: n = 8 */
         const good_vec2_t k = p[i];
-        j = i;
+        size_t j = i;
         while (j > 0u && (p[j - 1u].x > k.x || (!(p[j - 1u].x < k.x) && p[j - 1u].y > k.y))) {
             p[j] = p[j - 1u];
             j--;
@@ -190,6 +190,9 @@ static float hull_area(good_vec2_t *p, size_t n)
 {
     good_vec2_t h[16];
     size_t i, k = 0, lo;
+    if (n < 3u) {
+        return 0.0f; /* (callers pass 8 points; the guard keeps the hull's indices defined, clang-analyzer) */
+    }
     sort_points(p, n);
     for (i = 0; i < n; i++) {
         while (k >= 2u && cross_f(h[k - 2u], h[k - 1u], p[i]) <= 0.0f) {

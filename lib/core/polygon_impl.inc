@@ -1,19 +1,19 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Convex-polygon and oriented-rectangle intersection, written once and
- * included twice by polygon.c: with R = float (suffix _f) and R = double
- * (suffix _d). The caller defines R, V (vector type), SFX(name), L(literal),
+ * included twice by polygon.c: with REAL = float (suffix _f) and REAL = double
+ * (suffix _d). The caller defines REAL, V (vector type), SFX(name), L(literal),
  * SQRT, SIN, COS, FABS, ISFINITE.
  */
 
-static R SFX(cross)(V o, V a, V b)
+static REAL SFX(cross)(V o, V a, V b)
 {
     return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-static R SFX(area_signed)(const V *p, size_t n)
+static REAL SFX(area_signed)(const V *p, size_t n)
 {
-    R s = L(0.0);
+    REAL s = L(0.0);
     size_t i, j = n - 1u; /* j: the previous vertex (no modulo in the loop) */
     for (i = 0; i < n; j = i++) {
         s += p[j].x * p[i].y - p[j].y * p[i].x;
@@ -26,7 +26,7 @@ static R SFX(area_signed)(const V *p, size_t n)
 static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
 {
     size_t i, m = 0;
-    R dq;
+    REAL dq;
     if (n == 0u) {
         return 0u;
     }
@@ -34,7 +34,7 @@ static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
     for (i = 0; i < n; i++) {
         const V p = in[i];
         const V q = in[i + 1u < n ? i + 1u : 0u];
-        const R dp = dq;
+        const REAL dp = dq;
         dq = SFX(cross)(a, b, q);
         if (dp >= L(0.0)) {
             out[m++] = p;
@@ -42,7 +42,7 @@ static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
         if ((dp >= L(0.0)) != (dq >= L(0.0))) {
             /* the edge crosses the line: dp and dq have opposite signs, so
              * dp - dq is not zero */
-            const R t = dp / (dp - dq);
+            const REAL t = dp / (dp - dq);
             V x;
             x.x = p.x + t * (q.x - p.x);
             x.y = p.y + t * (q.y - p.y);
@@ -55,10 +55,10 @@ static size_t SFX(clip_line)(const V *in, size_t n, V a, V b, V *out)
 /* Keeps the part of in[0..n) where sign * coord <= h, coord = x (axis 0) or
  * y (axis 1). The axis-aligned special case of clip_line, cheaper and exact
  * in the clipped coordinate. */
-GOOD_HOT_INLINE size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R h, V *out)
+GOOD_HOT_INLINE size_t SFX(clip_axis)(const V *in, size_t n, int axis, REAL sign, REAL h, V *out)
 {
     size_t i, m = 0;
-    R dq;
+    REAL dq;
     if (n == 0u) {
         return 0u;
     }
@@ -66,13 +66,13 @@ GOOD_HOT_INLINE size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R
     for (i = 0; i < n; i++) {
         const V p = in[i];
         const V q = in[i + 1u < n ? i + 1u : 0u];
-        const R dp = dq;
+        const REAL dp = dq;
         dq = h - sign * (axis == 0 ? q.x : q.y);
         if (dp >= L(0.0)) {
             out[m++] = p;
         }
         if ((dp >= L(0.0)) != (dq >= L(0.0))) {
-            const R t = dp / (dp - dq);
+            const REAL t = dp / (dp - dq);
             V x;
             if (axis == 0) {
                 x.x = sign * h;
@@ -88,12 +88,12 @@ GOOD_HOT_INLINE size_t SFX(clip_axis)(const V *in, size_t n, int axis, R sign, R
 }
 
 /* Area of the intersection of convex p and q, both counter-clockwise. */
-static R SFX(convex_inter_ccw)(const V *p, size_t np, const V *q, size_t nq)
+static REAL SFX(convex_inter_ccw)(const V *p, size_t np, const V *q, size_t nq)
 {
     V buf[2][2u * GOOD_POLY_MAX_VERTS + 2u];
     size_t i, n = np;
     int cur = 0;
-    R a;
+    REAL a;
     for (i = 0; i < np; i++) {
         buf[0][i] = p[i];
     }
@@ -108,7 +108,7 @@ static R SFX(convex_inter_ccw)(const V *p, size_t np, const V *q, size_t nq)
     return a > L(0.0) ? a : L(0.0);
 }
 
-static good_status_t SFX(convex_inter)(const V *p, size_t np, const V *q, size_t nq, R *area)
+static good_status_t SFX(convex_inter)(const V *p, size_t np, const V *q, size_t nq, REAL *area)
 {
     V pc[GOOD_POLY_MAX_VERTS], qc[GOOD_POLY_MAX_VERTS];
     size_t i;
@@ -155,14 +155,14 @@ static good_status_t SFX(convex_inter)(const V *p, size_t np, const V *q, size_t
  * to a's centre first keeps the precision for coordinates of hundreds of
  * metres.
  */
-static R SFX(rect_inter)(R acx, R acy, R al, R aw, R ayaw,
-                         R bcx, R bcy, R bl, R bw, R byaw)
+static REAL SFX(rect_inter)(REAL acx, REAL acy, REAL al, REAL aw, REAL ayaw,
+                         REAL bcx, REAL bcy, REAL bl, REAL bw, REAL byaw)
 {
     V buf[2][8];
-    const R dx = bcx - acx, dy = bcy - acy;
-    const R ha = L(0.5) * al, hb = L(0.5) * aw;
-    const R rr = L(0.5) * SQRT(bl * bl + bw * bw) + SQRT(ha * ha + hb * hb);
-    R ca, sa, cb, sb, cx, cy, ex, ey, fx, fy, a;
+    const REAL dx = bcx - acx, dy = bcy - acy;
+    const REAL ha = L(0.5) * al, hb = L(0.5) * aw;
+    const REAL rr = L(0.5) * SQRT(bl * bl + bw * bw) + SQRT(ha * ha + hb * hb);
+    REAL ca, sa, cb, sb, cx, cy, ex, ey, fx, fy, a;
     size_t n;
     /* cheap reject before any trigonometry: circumscribed circles apart */
     if (dx * dx + dy * dy > rr * rr) {
@@ -216,7 +216,7 @@ static R SFX(rect_inter)(R acx, R acy, R al, R aw, R ayaw,
     return a;
 }
 
-static R SFX(clamp01)(R x)
+static REAL SFX(clamp01)(REAL x)
 {
     if (!(x > L(0.0))) {
         return L(0.0); /* also maps a NaN to 0 */
@@ -225,9 +225,9 @@ static R SFX(clamp01)(R x)
 }
 
 /* IoU from an intersection and two areas (or volumes), all >= 0, a, b > 0. */
-static R SFX(iou_from)(R inter, R a, R b)
+static REAL SFX(iou_from)(REAL inter, REAL a, REAL b)
 {
-    const R u = a + b - inter;
+    const REAL u = a + b - inter;
     if (!(u > L(0.0))) {
         return L(0.0);
     }
@@ -235,11 +235,11 @@ static R SFX(iou_from)(R inter, R a, R b)
 }
 
 /* Overlap of the intervals [ca - ha/2, ca + ha/2] and [cb - hb/2, cb + hb/2]. */
-static R SFX(overlap_1d)(R ca, R ha, R cb, R hb)
+static REAL SFX(overlap_1d)(REAL ca, REAL ha, REAL cb, REAL hb)
 {
-    const R lo_a = ca - L(0.5) * ha, hi_a = ca + L(0.5) * ha;
-    const R lo_b = cb - L(0.5) * hb, hi_b = cb + L(0.5) * hb;
-    const R lo = lo_a > lo_b ? lo_a : lo_b;
-    const R hi = hi_a < hi_b ? hi_a : hi_b;
+    const REAL lo_a = ca - L(0.5) * ha, hi_a = ca + L(0.5) * ha;
+    const REAL lo_b = cb - L(0.5) * hb, hi_b = cb + L(0.5) * hb;
+    const REAL lo = lo_a > lo_b ? lo_a : lo_b;
+    const REAL hi = hi_a < hi_b ? hi_a : hi_b;
     return hi > lo ? hi - lo : L(0.0);
 }

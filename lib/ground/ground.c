@@ -58,7 +58,7 @@ good_status_t good_ground_init(good_ground_state_t *st, const good_ground_config
     uint16_t nx, ny;
     size_t n;
     GOOD_ASSERT_OR_RETURN(st != NULL && cfg != NULL, GOOD_ERR_INVAL);
-    memset(st, 0, sizeof *st);
+    (void)memset(st, 0, sizeof *st);
     if (!dims(cfg, &nx, &ny) || !(cfg->max_slope > 0.0f) || !(cfg->step_tol_m >= 0.0f) ||
         !(cfg->z_max > cfg->z_min) || cfg->fill_passes > 64u || cfg->clear_radius_cells < 1u ||
         cfg->clear_radius_cells > 16u || !isfinite(cfg->plane[0]) ||
@@ -86,10 +86,11 @@ static float plane_z(const good_ground_config_t *c, float x, float y)
 good_status_t good_ground_step(good_ground_state_t *st, const float *pts, size_t n_pts, size_t stride)
 {
     const good_ground_config_t *c;
-    const size_t n = (size_t)st->nx * st->ny;
-    const float inv = 1.0f / (st->cfg != NULL ? st->cfg->cell_m : 1.0f);
-    size_t i;
+    size_t n, i;
+    float inv;
     GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL, GOOD_ERR_INVAL);
+    n = (size_t)st->nx * st->ny; /* after the check (cppcheck nullPointerRedundantCheck) */
+    inv = 1.0f / st->cfg->cell_m;
     GOOD_ASSERT_OR_RETURN((pts != NULL || n_pts == 0u) && stride >= 3u, GOOD_ERR_INVAL);
     c = st->cfg;
     st->n_points_used = st->n_points_rejected = 0;
@@ -252,10 +253,18 @@ float good_ground_z(const good_ground_state_t *st, float x, float y)
     ty = fy - (float)y0;
     x1 = x0 + 1;
     y1 = y0 + 1;
-    if (x0 < 0) x0 = 0;
-    if (y0 < 0) y0 = 0;
-    if (x1 >= (int)st->nx) x1 = (int)st->nx - 1;
-    if (y1 >= (int)st->ny) y1 = (int)st->ny - 1;
+    if (x0 < 0) {
+        x0 = 0;
+    }
+    if (y0 < 0) {
+        y0 = 0;
+    }
+    if (x1 >= (int)st->nx) {
+        x1 = (int)st->nx - 1;
+    }
+    if (y1 >= (int)st->ny) {
+        y1 = (int)st->ny - 1;
+    }
     {
         const float z00 = st->z[(size_t)y0 * st->nx + (size_t)x0], z10 = st->z[(size_t)y0 * st->nx + (size_t)x1];
         const float z01 = st->z[(size_t)y1 * st->nx + (size_t)x0], z11 = st->z[(size_t)y1 * st->nx + (size_t)x1];

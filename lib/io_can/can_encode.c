@@ -34,14 +34,16 @@ good_status_t good_can_enc_init(good_can_enc_t *st, const good_can_config_t *cfg
         cfg->max_objects > GOOD_CAN_MAX_OBJECTS) {
         return GOOD_ERR_INVAL;
     }
-    memset(st, 0, sizeof *st);
+    (void)memset(st, 0, sizeof *st);
     st->cfg = *cfg;
     return GOOD_OK;
 }
 
 void good_can_enc_note_dropped(good_can_enc_t *st)
 {
-    if (st != NULL) st->pending_status |= (uint8_t)GOOD_CAN_STATUS_PREV_DROPPED;
+    if (st != NULL) {
+        st->pending_status |= (uint8_t)GOOD_CAN_STATUS_PREV_DROPPED;
+    }
 }
 
 uint16_t good_can_data_id(unsigned kind)
@@ -75,7 +77,9 @@ uint8_t good_can_crc8(uint16_t data_id, const uint8_t *data, size_t n)
     size_t i;
     crc = k_crc8_table[crc ^ (uint8_t)(data_id & 0xFFu)];
     crc = k_crc8_table[crc ^ (uint8_t)(data_id >> 8)];
-    for (i = 0; i < n; i++) crc = k_crc8_table[crc ^ data[i]];
+    for (i = 0; i < n; i++) {
+        crc = k_crc8_table[crc ^ data[i]];
+    }
     return (uint8_t)(crc ^ 0xFFu);
 }
 
@@ -119,7 +123,7 @@ static uint32_t phys_to_raw(float v, const good_can_sig_t *s, enc_flags_t *fl)
 {
     uint32_t max_valid = (1u << s->bits) - 2u;
     double r;
-    if (isnan(v)) {
+    if (isnan(v) != 0) {
         fl->n_invalid++;
         return max_valid + 1u;
     }
@@ -197,7 +201,9 @@ static void encode_object(const good_object_t *o, uint32_t index, const good_can
     for (i = 0; i < n_sigs; i++) {
         const good_can_sig_t *s = &table[i];
         uint32_t raw;
-        if (s->kind != kind) continue;
+        if (s->kind != kind) {
+            continue;
+        }
         if (s->field == GOOD_CAN_F_CLAMPED) {
             clamp_sig = s;
             continue;
@@ -226,7 +232,7 @@ static good_can_msg_t *new_msg(good_can_frame_t *out, uint32_t id, uint8_t len)
     good_can_msg_t *m = &out->msg[out->n_msgs++];
     m->id = id;
     m->len = len;
-    memset(m->data, 0, sizeof m->data);
+    (void)memset(m->data, 0, sizeof m->data);
     return m;
 }
 
@@ -238,18 +244,30 @@ static void select_top(good_can_enc_t *st, const good_object_t *objs, size_t n, 
     for (j = 0; j < n; j++) {
         float s = objs[j].box.score;
         uint16_t pos;
-        if (isnan(s)) s = -INFINITY;
+        if (isnan(s) != 0) {
+            s = -INFINITY;
+        }
         /* insertion into st->sel, kept sorted by score descending */
         pos = m;
         while (pos > 0) {
             float t = objs[st->sel[pos - 1]].box.score;
-            if (isnan(t)) t = -INFINITY;
-            if (t >= s) break;
+            if (isnan(t) != 0) {
+                t = -INFINITY;
+            }
+            if (t >= s) {
+                break;
+            }
             pos--;
         }
-        if (pos >= k) continue;
-        if (m < k) m++;
-        for (i = (uint16_t)(m - 1u); i > pos; i--) st->sel[i] = st->sel[i - 1u];
+        if (pos >= k) {
+            continue;
+        }
+        if (m < k) {
+            m++;
+        }
+        for (i = (uint16_t)(m - 1u); i > pos; i--) {
+            st->sel[i] = st->sel[i - 1u];
+        }
         st->sel[pos] = (uint16_t)j;
     }
     /* back to input order (insertion sort of k <= 255 indices) */
@@ -299,12 +317,14 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
         ret = GOOD_NOTE_TRUNCATED;
     } else {
         n_obj = (uint16_t)n;
-        for (k = 0; k < n_obj; k++) out->src[k] = k;
+        for (k = 0; k < n_obj; k++) {
+            out->src[k] = k;
+        }
     }
     out->n_objects = n_obj;
 
     h = new_msg(out, base + GOOD_CAN_ID_HEADER, 8u);
-    memset(&frame_fl, 0, sizeof frame_fl);
+    (void)memset(&frame_fl, 0, sizeof frame_fl);
     if (fd) {
         for (k = 0; k < n_obj; k = (uint16_t)(k + GOOD_CAN_FD_OBJECTS_PER_MSG)) {
             good_can_msg_t *m = new_msg(out, base + GOOD_CAN_ID_OBJECTS_FD, 64u);
@@ -313,9 +333,10 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
             put_bits(m->data, 12u, 4u, slots);
             for (s = 0; s < GOOD_CAN_FD_OBJECTS_PER_MSG; s++) {
                 unsigned bb = GOOD_CAN_FD_SLOT0 + s * GOOD_CAN_FD_SLOT_BITS;
+                /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
                 if (s < slots) {
                     enc_flags_t fl;
-                    memset(&fl, 0, sizeof fl);
+                    (void)memset(&fl, 0, sizeof fl);
                     encode_object(&objs[out->src[k + s]], (uint32_t)(k + s), good_can_fd_slot_sigs, N_FD_SIGS, 4u, bb,
                                   m->data, &fl);
                     frame_fl.clamped = frame_fl.clamped || fl.clamped;
@@ -323,7 +344,9 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
                     frame_fl.n_invalid += fl.n_invalid;
                 } else { /* empty slot: every bit set (ObjIndex 255, values invalid) */
                     unsigned b;
-                    for (b = 0; b < GOOD_CAN_FD_SLOT_BITS; b += 8u) put_bits(m->data, bb + b, 8u, 0xFFu);
+                    for (b = 0; b < GOOD_CAN_FD_SLOT_BITS; b += 8u) {
+                        put_bits(m->data, bb + b, 8u, 0xFFu);
+                    }
                 }
             }
             seal(st, m, GOOD_CAN_ID_OBJECTS_FD);
@@ -334,7 +357,7 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
             good_can_msg_t *m[3];
             enc_flags_t fl;
             unsigned kind;
-            memset(&fl, 0, sizeof fl);
+            (void)memset(&fl, 0, sizeof fl);
             for (kind = 1u; kind <= 3u; kind++) {
                 m[kind - 1u] = new_msg(out, base + kind, 8u);
             }
@@ -342,13 +365,17 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
             encode_object(o, k, good_can_classic_sigs, N_CLASSIC_SIGS, 1u, 0u, m[0]->data, &fl);
             encode_object(o, k, good_can_classic_sigs, N_CLASSIC_SIGS, 3u, 0u, m[2]->data, &fl);
             encode_object(o, k, good_can_classic_sigs, N_CLASSIC_SIGS, 2u, 0u, m[1]->data, &fl);
-            for (kind = 1u; kind <= 3u; kind++) seal(st, m[kind - 1u], kind);
+            for (kind = 1u; kind <= 3u; kind++) {
+                seal(st, m[kind - 1u], kind);
+            }
             frame_fl.clamped = frame_fl.clamped || fl.clamped;
             frame_fl.n_clamped += fl.n_clamped;
             frame_fl.n_invalid += fl.n_invalid;
         }
     }
-    if (frame_fl.clamped) out->status |= (uint8_t)GOOD_CAN_STATUS_CLAMPED;
+    if (frame_fl.clamped) {
+        out->status |= (uint8_t)GOOD_CAN_STATUS_CLAMPED;
+    }
     if (frame_fl.n_invalid > 0) out->status |= (uint8_t)GOOD_CAN_STATUS_INVALID;
     out->status |= st->pending_status;
     st->pending_status = 0;
@@ -369,11 +396,11 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
 
 good_status_t good_can_decode(const good_can_config_t *cfg, const good_can_msg_t *m, good_can_decoded_t *out)
 {
-    unsigned kind, i, s, f;
+    unsigned kind, s, f;
     bool fd;
     GOOD_ASSERT_OR_RETURN(cfg != NULL && m != NULL && out != NULL, GOOD_ERR_INVAL);
     fd = cfg->layout == (uint8_t)GOOD_CAN_LAYOUT_FD;
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     for (s = 0; s < GOOD_CAN_FD_OBJECTS_PER_MSG; s++) {
         for (f = 0; f < GOOD_CAN_F_COUNT; f++) out->v[s][f] = NAN;
     }
@@ -400,15 +427,20 @@ good_status_t good_can_decode(const good_can_config_t *cfg, const good_can_msg_t
         out->n_objects = (uint8_t)n_slots;
         for (s = 0; s < n_slots; s++) {
             unsigned bb = kind == 4u ? GOOD_CAN_FD_SLOT0 + s * GOOD_CAN_FD_SLOT_BITS : 0u;
+            unsigned i;
             for (i = 0; i < n_sigs; i++) {
                 const good_can_sig_t *sg = &table[i];
                 uint32_t raw;
-                if (sg->kind != kind) continue;
+                if (sg->kind != kind) {
+                    continue;
+                }
                 raw = get_bits(m->data, bb + sg->start, sg->bits);
                 if (is_raw_field(sg->field)) {
                     out->v[s][sg->field] = (float)raw;
                 } else if (raw != (1u << sg->bits) - 1u) {
                     out->v[s][sg->field] = (float)((double)raw * sg->factor + sg->offset);
+                } else {
+                    /* the invalid value: the field stays NaN */
                 }
             }
         }
@@ -447,7 +479,7 @@ good_status_t good_can_log_line(const good_can_msg_t *m, bool fd, int64_t t_us, 
     k += put_u64(line + k, t % 1000000u, 6);
     line[k++] = ')';
     line[k++] = ' ';
-    memcpy(line + k, iface, nl);
+    (void)memcpy(line + k, iface, nl);
     k += nl;
     line[k++] = ' ';
     line[k++] = hex[(m->id >> 8) & 0x7u];
@@ -464,7 +496,7 @@ good_status_t good_can_log_line(const good_can_msg_t *m, bool fd, int64_t t_us, 
     }
     line[k++] = '\n';
     if (k + 1u > cap) return GOOD_ERR_CAPACITY;
-    memcpy(buf, line, k);
+    (void)memcpy(buf, line, k);
     buf[k] = '\0';
     *len = k;
     return GOOD_OK;
@@ -490,7 +522,7 @@ void good_can_frame_bits(const good_can_config_t *cfg, size_t n_objects, bool wo
         size_t n_msgs = (n + GOOD_CAN_FD_OBJECTS_PER_MSG - 1u) / GOOD_CAN_FD_OBJECTS_PER_MSG, i;
         for (i = 0; i < 1u + n_msgs; i++) {
             uint32_t len = i == 0 ? 8u : 64u;
-            uint32_t crc = len <= 16u ? 17u : 21u;
+            uint32_t crc = (uint32_t)(len <= 16u ? 17u : 21u);
             /* nominal: SOF, 11-bit id, RRS, IDE, FDF, res, BRS (17) + CRC delimiter, ACK slot, ACK delimiter,
              * EOF 7, IFS 3 (13) */
             uint32_t arb = 17u, d;

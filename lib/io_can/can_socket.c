@@ -4,7 +4,7 @@
  * interface (ENETDOWN) drops the rest of the frame and counts it: the fusion never waits on the bus.
  * The same write / read code carries struct can_frame / canfd_frame over a socketpair in the tests.
  */
-#define _DEFAULT_SOURCE 1 /* struct ifreq, SIOCGIFMTU */
+#define _DEFAULT_SOURCE 1 /* struct ifreq, SIOCGIFMTU */ /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): the glibc feature macro */
 #include <errno.h>
 #include <fcntl.h>
 #include <string.h>

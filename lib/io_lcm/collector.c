@@ -124,7 +124,7 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
             oldest = sl;
         }
     }
-    if (free_sl == NULL) {
+    if (free_sl == NULL && oldest != NULL) { /* (oldest is set: n_slots >= 1 and every slot is open) */
         free_sl = oldest;
         if (oldest->has3d) {
             c->cnt.drop_overflow++;
@@ -132,6 +132,9 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
         } else {
             c->cnt.drop_points_orphan++;
         }
+    }
+    if (free_sl == NULL) { /* not reached: init requires n_slots >= 1 (clang-analyzer) */
+        free_sl = &c->slot[0];
     }
     memset(free_sl, 0, offsetof(good_collector_slot_t, box3d));
     free_sl->open = true;
@@ -197,9 +200,11 @@ static void attach_2d(good_collector_t *c, good_collector_slot_t *sl, uint8_t ca
                       size_t n)
 {
     const size_t k = n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D;
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > k) {
         KEEP_TOP(sl->box2d[cam], boxes, n, k);
         c->cnt.drop_capacity += n - k;
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (k > 0u) {
         memcpy(sl->box2d[cam], boxes, k * sizeof *boxes);
     }
@@ -251,9 +256,11 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
     sl->t_us = t_us;
     sl->rx_us = rx_us;
     k = n < GOOD_MAX_BOXES_3D ? n : GOOD_MAX_BOXES_3D;
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > k) {
         KEEP_TOP(sl->box3d, boxes, n, k);
         c->cnt.drop_capacity += n - k;
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (k > 0u) {
         memcpy(sl->box3d, boxes, k * sizeof *boxes);
     }
@@ -280,6 +287,7 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
             best->used = false;
         }
     }
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     return k < n ? GOOD_NOTE_TRUNCATED : GOOD_OK;
 }
 
@@ -348,9 +356,11 @@ good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int
     slot_q->used = true;
     slot_q->t_us = t_us;
     slot_q->n = (uint16_t)(n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D);
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > slot_q->n) {
         KEEP_TOP(slot_q->box, boxes, n, (size_t)slot_q->n);
         c->cnt.drop_capacity += n - slot_q->n;
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (slot_q->n > 0u) {
         memcpy(slot_q->box, boxes, slot_q->n * sizeof *boxes);
     }

@@ -24,7 +24,9 @@ typedef union io_msg {
     good_msg_det2d_t det2d;
     good_msg_points_t points;
     good_msg_calib_t calib;
+    /* cppcheck-suppress unusedStructMember ; sizes the decode scratch (docs/STATIC_ANALYSIS.md) */
     good_msg_objects_t objects;
+    /* cppcheck-suppress unusedStructMember ; sizes the decode scratch (docs/STATIC_ANALYSIS.md) */
     good_msg_diag_t diag;
 } io_msg_t;
 
@@ -140,7 +142,8 @@ static bool finite_all(const float *v, size_t n)
 static bool calib_from_wire(const good_msg_calib_t *w, good_calib_t *c)
 {
     int i;
-    if (w->n_cameras < 1 || w->n_cameras > GOOD_LCM_WIRE_CAMERAS || w->n_cameras > GOOD_MAX_CAMERAS) {
+    /* the wire's and the library's capacity: equal by default, GOOD_MAX_CAMERAS may be smaller */
+    if (w->n_cameras < 1 || w->n_cameras > GOOD_LCM_WIRE_CAMERAS || w->n_cameras > GOOD_MAX_CAMERAS) { /* NOLINT(misc-redundant-expression) */
         return false;
     }
     memset(c, 0, sizeof *c);
@@ -253,8 +256,10 @@ good_status_t good_lcm_io_ingest(good_lcm_io_t *io, const char *channel, const v
             } else {
                 io->col->cnt.rx_messages++;
                 io->col->cnt.n_calib++;
-                if (io->calib_seq == 0u || memcmp(&tmpc, c, sizeof tmpc) != 0) {
-                    *c = tmpc;
+                /* both come from calib_from_wire's memset, and are copied with memcpy (padding included), so
+                 * the byte compare is defined; values are finite (validated) */
+                if (io->calib_seq == 0u || memcmp(&tmpc, c, sizeof tmpc) != 0) { /* NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c) */
+                    memcpy(c, &tmpc, sizeof tmpc);
                     io->calib_seq++;
                 }
             }
@@ -314,6 +319,7 @@ good_status_t good_lcm_io_encode_objects(good_lcm_io_t *io, int64_t t_us, int64_
     w->sweep_id = sweep_id;
     w->cameras_present = (int32_t)cameras_present;
     w->n = (int16_t)k;
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     for (i = 0; i < k; i++) {
         const good_object_t *o = &objs[i];
         good_msg_object_t *wo = &w->obj[i];
@@ -606,6 +612,7 @@ good_status_t good_lcm_decode_objects(const void *data, size_t len, void *scratc
         memcpy(o->velocity, wo->velocity, sizeof o->velocity);
         o->age = (uint16_t)(wo->age < 0 ? 0 : (wo->age > 65535 ? 65535 : wo->age));
     }
+    /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     return k < w->n ? GOOD_NOTE_TRUNCATED : GOOD_OK;
 }
 

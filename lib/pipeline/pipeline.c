@@ -13,7 +13,7 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     if (cfg == NULL) {
         return;
     }
-    memset(cfg, 0, sizeof *cfg);
+    (void)memset(cfg, 0, sizeof *cfg);
     good_match_config_default(&cfg->match);
     good_refine_config_default(&cfg->refine);
     /* refine keeps the paper's ground weight (2.0) against the ground grid;
@@ -139,7 +139,7 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
     uint8_t c;
     int k;
     GOOD_ASSERT_OR_RETURN(f != NULL && cfg != NULL && calib != NULL, GOOD_ERR_INVAL);
-    memset(f, 0, sizeof *f);
+    (void)memset(f, 0, sizeof *f);
     if (calib->n_cameras > GOOD_MAX_CAMERAS || cfg->max_boxes_3d > GOOD_MAX_BOXES_3D ||
         cfg->max_boxes_2d > GOOD_MAX_BOXES_2D || cfg->max_boxes_3d == 0u || cfg->max_boxes_2d == 0u ||
         cfg->max_refine > GOOD_MAX_BOXES_3D) {
@@ -236,6 +236,9 @@ static int64_t now(const good_fuser_config_t *cfg)
 static size_t keep_top(float *score, int16_t *idx, size_t kept, size_t cap, float s, int16_t i)
 {
     size_t pos = kept;
+    if (cap == 0u) {
+        return 0u; /* not reached: init requires max_boxes_* >= 1 (clang-analyzer) */
+    }
     if (kept == cap && !(s > score[cap - 1u])) {
         return kept;
     }
@@ -245,8 +248,8 @@ static size_t keep_top(float *score, int16_t *idx, size_t kept, size_t cap, floa
     if (kept < cap) {
         kept++;
     }
-    memmove(&score[pos + 1u], &score[pos], (kept - 1u - pos) * sizeof *score);
-    memmove(&idx[pos + 1u], &idx[pos], (kept - 1u - pos) * sizeof *idx);
+    (void)memmove(&score[pos + 1u], &score[pos], (kept - 1u - pos) * sizeof *score);
+    (void)memmove(&idx[pos + 1u], &idx[pos], (kept - 1u - pos) * sizeof *idx);
     score[pos] = s;
     idx[pos] = i;
     return kept;
@@ -472,7 +475,7 @@ static size_t add_stage(good_fuser_t *f, const good_frame_t *in, const good_grou
         }
         for (j = 0; j < f->n2d_valid[c]; j++) {
             const good_box2d_t *b = &f->b2[c][j];
-            if (f->used2d[c][j]) {
+            if (f->used2d[c][j] != 0u) {
                 continue;
             }
             if (!(ac->size_prior[b->class_id][0] > 0.0f) || b->score < ac->min_score_2d[b->class_id] ||
@@ -531,7 +534,7 @@ static size_t add_stage(good_fuser_t *f, const good_frame_t *in, const good_grou
                 continue;
             }
             o = &out[k++];
-            memset(o, 0, sizeof *o);
+            (void)memset(o, 0, sizeof *o);
             o->box = box;
             o->score_2d = f->add_box[j].score;
             o->box.score = ac->score_scale * o->score_2d * (info.n_points < ac->min_points ? 0.5f : 1.0f);
@@ -561,7 +564,7 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
     GOOD_ASSERT_OR_RETURN((in->boxes3d != NULL || in->n_boxes3d == 0u) && (out != NULL || out_cap == 0u),
                           GOOD_ERR_INVAL);
     cfg = f->cfg;
-    memset(&s, 0, sizeof s);
+    (void)memset(&s, 0, sizeof s);
     t_start = t0 = now(cfg);
     s.n_in_3d = (uint32_t)in->n_boxes3d;
     s.n_points_in = (uint32_t)(in->n_points > UINT32_MAX ? UINT32_MAX : in->n_points);
@@ -590,7 +593,7 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         size_t n2, m, np = 0, p;
         s.n_in_2d += (uint32_t)fc->n_boxes;
         f->n2d_valid[c] = 0;
-        memset(f->used2d[c], 0, sizeof f->used2d[c]);
+        (void)memset(f->used2d[c], 0, sizeof f->used2d[c]);
         if (c >= f->calib.n_cameras) {
             s.drop_2d_camera += (uint32_t)fc->n_boxes;
             continue;
@@ -634,7 +637,7 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
             continue;
         }
         o = &out[k++];
-        memset(o, 0, sizeof *o);
+        (void)memset(o, 0, sizeof *o);
         o->box = f->b3[i];
         o->score_3d = f->b3[i].score;
         o->score_2d = f->best_box2d[i].score;
@@ -696,7 +699,7 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
         }
         s.n_kept++;
         o = &out[k++];
-        memset(o, 0, sizeof *o);
+        (void)memset(o, 0, sizeof *o);
         o->box = *b;
         o->score_3d = b->score;
         o->provenance = GOOD_PROV_KEPT;

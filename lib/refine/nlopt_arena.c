@@ -24,7 +24,7 @@ static void hdr_write(unsigned char *blk, size_t size)
     size_t w[2];
     w[0] = size;
     w[1] = size ^ MAGIC;
-    memcpy(blk, w, sizeof w);
+    (void)memcpy(blk, w, sizeof w);
 }
 
 /* Size recorded for ptr (a pointer this allocator returned); 0 with *valid = 0
@@ -32,7 +32,7 @@ static void hdr_write(unsigned char *blk, size_t size)
 static size_t hdr_size(const unsigned char *ptr, int *valid)
 {
     size_t w[2];
-    memcpy(w, ptr - ALIGN, sizeof w);
+    (void)memcpy(w, ptr - ALIGN, sizeof w);
     *valid = (w[1] == (w[0] ^ MAGIC));
     return *valid ? w[0] : 0u;
 }
@@ -107,7 +107,7 @@ int good_nlopt_arena_init(good_nlopt_arena_t *arena, void *buf, size_t cap)
     if (arena == NULL) {
         return -1;
     }
-    memset(arena, 0, sizeof *arena);
+    (void)memset(arena, 0, sizeof *arena);
     if (buf == NULL) {
         return -1;
     }
@@ -198,7 +198,7 @@ void *good_nlopt_calloc(size_t count, size_t size)
     }
     p = good_nlopt_malloc(count * size);
     if (p != NULL) {
-        memset(p, 0, count * size); /* the arena's bytes are reused */
+        (void)memset(p, 0, count * size); /* the arena's bytes are reused */
     }
     return p;
 }
@@ -222,7 +222,7 @@ void *good_nlopt_realloc(void *ptr, size_t size)
         return NULL;
     }
     old = hdr_size(old_p, &valid);
-    if (valid) {
+    if (valid != 0) {
         /* the newest block of either region: grow or shrink in place */
         if (resize_top(a->buf, a->cap, &a->used, old_p, old, size) != NULL) {
             note_peak(a);
@@ -251,11 +251,12 @@ void *good_nlopt_realloc(void *ptr, size_t size)
         }
     }
     if (copy > 0u) {
-        memmove(p, old_p, copy);
+        (void)memmove(p, old_p, copy);
     }
     return p;
 }
 
+/* cppcheck-suppress constParameter ; free()'s signature: NLopt calls it as free (docs/STATIC_ANALYSIS.md) */
 void good_nlopt_free(void *ptr)
 {
     /* bump allocator: blocks go away with reset() */

@@ -23,7 +23,7 @@ void good_track_config_default(good_track_config_t *cfg)
     if (cfg == NULL) {
         return;
     }
-    memset(cfg, 0, sizeof *cfg);
+    (void)memset(cfg, 0, sizeof *cfg);
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
         good_track_class_config_t *k = &cfg->cls[c];
         /* AB3DMOT (v2) KITTI PointRCNN settings: Car hungarian giou_3d -0.2, min_hits 3, max_age 2;
@@ -216,8 +216,8 @@ static void track_box(const good_track_t *t, good_box3d_t *b)
 static void kf_init(const good_track_config_t *cfg, good_track_t *t, const good_box3d_t *b)
 {
     int i;
-    memset(t->x, 0, sizeof t->x);
-    memset(t->P, 0, sizeof t->P);
+    (void)memset(t->x, 0, sizeof t->x);
+    (void)memset(t->P, 0, sizeof t->P);
     t->x[0] = b->center[0];
     t->x[1] = b->center[1];
     t->x[2] = b->center[2];
@@ -465,7 +465,7 @@ static void assign_hungarian(good_track_state_t *st, const float *A, int nr, int
                 break; /* not reachable with finite costs and n <= m */
             }
             for (j = 0; j <= m; j++) {
-                if (used[j]) {
+                if (used[j] != 0u) {
                     u[p[j]] += delta;
                     v[j] -= delta;
                 } else {
@@ -618,7 +618,7 @@ good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_o
     GOOD_ASSERT_OR_RETURN(st->cfg != NULL, GOOD_ERR_STATE);
     cfg = st->cfg;
     *n_out = 0;
-    memset(&s, 0, sizeof s);
+    (void)memset(&s, 0, sizeof s);
     s.n_in = (uint32_t)(n_in > UINT32_MAX ? UINT32_MAX : n_in);
 
     /* time and frame checks: untrusted, never asserted */
@@ -695,8 +695,12 @@ good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_o
     for (i = 0; i < st->n_tracks; i++) {
         good_track_t *t = &st->tracks[i];
         kf_predict(cfg, t, dt);
-        if (t->age < UINT16_MAX) t->age++;
-        if (t->misses < UINT16_MAX) t->misses++;
+        if (t->age < UINT16_MAX) {
+            t->age++;
+        }
+        if (t->misses < UINT16_MAX) {
+            t->misses++;
+        }
         st->trk_det[i] = -1;
     }
 
@@ -715,7 +719,9 @@ good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_o
         if (!kf_update(cfg, t, &st->det[d])) {
             kf_init(cfg, t, &st->det[d]);
         }
-        if (t->hits < UINT16_MAX) t->hits++;
+        if (t->hits < UINT16_MAX) {
+            t->hits++;
+        }
         t->misses = 0;
         t->last = in[st->det_src[d]];
         t->confirmed = t->confirmed || t->hits >= cfg->cls[t->class_id].min_hits ||
@@ -769,7 +775,7 @@ good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_o
             s.n_evicted++;
         }
         t = &st->tracks[slot];
-        memset(t, 0, sizeof *t);
+        (void)memset(t, 0, sizeof *t);
         kf_init(cfg, t, &st->det[bd]);
         t->id = st->next_id;
         st->next_id = st->next_id == UINT32_MAX ? 1u : st->next_id + 1u;
@@ -792,7 +798,9 @@ good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_o
             float slo = 0.0f;
             for (j = 0; j < nd; j++) {
                 float sc;
-                if (st->det_src[j] < 0) continue;
+                if (st->det_src[j] < 0) {
+                    continue;
+                }
                 sc = st->det[j].score;
                 if (st->det_trk[j] >= 0 && !st->tracks[st->det_trk[j]].confirmed) {
                     sc *= cfg->cls[st->det[j].class_id].tentative_score_scale;
@@ -801,6 +809,9 @@ good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_o
                     lo = j;
                     slo = sc;
                 }
+            }
+            if (lo < 0) {
+                break; /* not reached: each pass has an unmarked detection (cppcheck negativeIndex) */
             }
             st->det_src[lo] = (int16_t)(-1 - st->det_src[lo]);
             s.drop_output++;

@@ -29,3 +29,8 @@ add_test(NAME fuzz_seeds_current COMMAND ${Python3_EXECUTABLE} ${_fuzz_py} --bin
 add_test(NAME fuzz_brief COMMAND ${Python3_EXECUTABLE} ${_fuzz_py} --bin $<TARGET_FILE_DIR:fuzz_step>
          --runs 30000 --seed 1 --work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(fuzz_replay fuzz_seeds_current fuzz_brief PROPERTIES LABELS fuzz)
+
+# cppcheck (+ its MISRA C:2012 addon against tools/misra_baseline.txt) and clang-tidy over the library
+# (docs/STATIC_ANALYSIS.md): this build has clang's compile_commands.json
+add_test(NAME static_analysis COMMAND bash ${PROJECT_SOURCE_DIR}/tools/static_analysis.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(static_analysis PROPERTIES LABELS static TIMEOUT 600)
