@@ -21,6 +21,12 @@
  * pass): RSS, heap calls, hash, frames/s. Exit 0 on success, 1 on a failure, 2 on a
  * usage error, 77 when DIR is missing (skipped) unless the environment has CI (then 1).
  *
+ * --worst K: the worst-case frames (docs/PERFORMANCE.md): each frame's fuser + tracker time, the
+ * minimum over the passes (the frame's own cost, without the machine's noise) and the maximum,
+ * and the K frames with the largest minimum, with what is in them. --callgrind: under valgrind
+ * --tool=callgrind --collect-atstart=no, only the fuser + tracker calls are collected and a dump
+ * is written after each frame, labelled "SEQ FRAME" (tools/worst_case.py reads the dumps: the
+ * instructions of every frame); without valgrind the requests do nothing.
  * --fault heap|drift|leak injects one fault in pass 2 (first sequence, frame 0), to show that
  * each check fires: a malloc + free inside the guarded calls; the frame's input 3D boxes moved by
  * 1 mm along x (restored after the frame); 4 MB allocated, touched and never freed (outside the guard).
@@ -39,6 +45,12 @@
 #include "fuse_cli.h"
 #include "heap_guard.h"
 #include "kitti_io.h"
+#ifdef GOOD_HAVE_CALLGRIND
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_TOGGLE_COLLECT
+#define CALLGRIND_DUMP_STATS_AT(s) ((void)(s))
+#endif
 
 #define SOAK_MAX_SEQS 64
 #define SOAK_MAX_SAVED 1024 /* --fault drift: input boxes moved (and restored) */
@@ -48,7 +60,20 @@ typedef struct soak_seq {
     kitti_seq_t ks;
     float **scan;   /* per frame: the scan or NULL */
     size_t *n_pts;  /* per frame: its points */
+    double *t_min, *t_max; /* --worst: per frame, fuser + tracker time over the passes (s) */
+    uint32_t *evals, *n_out; /* --worst: per frame, refine evaluations and objects (last pass) */
 } soak_seq_t;
+
+typedef struct worst_row {
+    int seq, frame;
+    double t;
+} worst_row_t;
+
+static int by_time_desc(const void *a, const void *b)
+{
+    const double x = ((const worst_row_t *)a)->t, y = ((const worst_row_t *)b)->t;
+    return x < y ? 1 : (x > y ? -1 : 0);
+}
 
 static int64_t clock_us(void *ctx)
 {
@@ -148,7 +173,8 @@ static int read_seqmap(const char *root, soak_seq_t *seqs, int cap)
 static void usage(void)
 {
     fputs("usage: good-soak --root DIR [--seqs A,B,...] [--passes N (100)] [--every K (10)]\n"
-          "                 [--rss-tol-kb KB (256)] [--no-scans] [--fault heap|drift|leak] [shared flags:]\n",
+          "                 [--rss-tol-kb KB (256)] [--no-scans] [--fault heap|drift|leak] [--worst K] [--callgrind]\n"
+          "                 [shared flags:]\n",
           stderr);
     fuse_cli_usage(stderr);
 }
@@ -165,6 +191,7 @@ int main(int argc, char **argv)
     const char *root = NULL, *seq_list = NULL;
     int passes = 100, every = 10, scans = 1, n_seq = 0, i, p;
     int fault = 0; /* --fault: 0 none, 1 heap, 2 drift, 3 leak */
+    int worst = 0, callgrind = 0;
     int fail_heap = 0, fail_drift = 0, fail_rss = 0;
     long rss_tol_kb = 256, rss0 = -1, rss_max = -1;
     size_t frames_per_pass = 0, ws_bytes, n_scans = 0;
@@ -188,6 +215,8 @@ int main(int argc, char **argv)
         else if (ARG("--every")) every = atoi(v);
         else if (ARG("--rss-tol-kb")) rss_tol_kb = atol(v);
         else if (strcmp(a, "--no-scans") == 0) scans = 0;
+        else if (ARG("--worst")) worst = atoi(v);
+        else if (strcmp(a, "--callgrind") == 0) callgrind = 1;
         else if (ARG("--fault")) {
             if (strcmp(v, "heap") == 0) fault = 1;
             else if (strcmp(v, "drift") == 0) fault = 2;
@@ -251,6 +280,17 @@ int main(int argc, char **argv)
             }
         }
         frames_per_pass += (size_t)q->ks.n_frames;
+        if (worst > 0) {
+            const size_t nf = (size_t)q->ks.n_frames + 1u;
+            q->t_min = malloc(nf * sizeof *q->t_min);
+            q->t_max = calloc(nf, sizeof *q->t_max);
+            q->evals = calloc(nf, sizeof *q->evals);
+            q->n_out = calloc(nf, sizeof *q->n_out);
+            if (q->t_min == NULL || q->t_max == NULL || q->evals == NULL || q->n_out == NULL) {
+                return 1;
+            }
+            for (f = 0; f < q->ks.n_frames; f++) q->t_min[f] = 1e30;
+        }
     }
     ws_bytes = good_fuser_workspace_bytes(&opt.cfg);
     if (ws_bytes > 0u && posix_memalign(&ws, 16, ws_bytes) != 0) {
@@ -312,6 +352,13 @@ int main(int argc, char **argv)
                     char *leak = malloc(4u << 20);
                     if (leak != NULL) memset(leak, 1, 4u << 20);
                 }
+                double tf = 0.0;
+                if (callgrind) {
+                    CALLGRIND_TOGGLE_COLLECT;
+                }
+                if (worst > 0) {
+                    tf = now_s();
+                }
                 good_heap_guard_begin();
                 if (inject && fault == 1) {
                     void *volatile x = malloc(16);
@@ -325,6 +372,19 @@ int main(int argc, char **argv)
                     no = nt;
                 }
                 c = good_heap_guard_end();
+                if (worst > 0) {
+                    tf = now_s() - tf;
+                    if (tf < q->t_min[f]) q->t_min[f] = tf;
+                    if (tf > q->t_max[f]) q->t_max[f] = tf;
+                    q->evals[f] = fs.refine_evals;
+                    q->n_out[f] = (uint32_t)no;
+                }
+                if (callgrind) {
+                    char label[48];
+                    CALLGRIND_TOGGLE_COLLECT;
+                    snprintf(label, sizeof label, "%.15s %d", q->name, f);
+                    CALLGRIND_DUMP_STATS_AT(label);
+                }
                 heap_step += good_heap_calls(&c);
                 if (inject && fault == 2) {
                     for (k = 0; k < fr.n_boxes3d && k < SOAK_MAX_SAVED; k++) {
@@ -374,8 +434,43 @@ int main(int argc, char **argv)
     } else {
         printf("OK\n");
     }
+    if (worst > 0) {
+        worst_row_t *rows = malloc(frames_per_pass * sizeof *rows);
+        size_t n = 0, k;
+        double t_sum = 0.0, t_max = 0.0;
+        if (rows == NULL) return 1;
+        for (i = 0; i < n_seq; i++) {
+            int f;
+            for (f = 0; f < seqs[i].ks.n_frames; f++) {
+                rows[n].seq = i;
+                rows[n].frame = f;
+                rows[n].t = seqs[i].t_min[f];
+                t_sum += seqs[i].t_min[f];
+                if (seqs[i].t_max[f] > t_max) t_max = seqs[i].t_max[f];
+                n++;
+            }
+        }
+        qsort(rows, n, sizeof *rows, by_time_desc);
+        printf("\nworst-case frames: fuser + tracker, per frame the minimum over %d passes (the frame's cost), "
+               "and the maximum (the machine's noise included); mean of the minima %.1f us, largest maximum %.1f us\n"
+               "| rank | sequence | frame | min (us) | max (us) | 3D boxes | 2D boxes | points | refine evals | "
+               "objects |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+               passes, 1e6 * t_sum / (double)n, 1e6 * t_max);
+        for (k = 0; k < n && k < (size_t)worst; k++) {
+            const soak_seq_t *q = &seqs[rows[k].seq];
+            const int f = rows[k].frame;
+            printf("| %zu | %s | %d | %.1f | %.1f | %zu | %zu | %zu | %u | %u |\n", k + 1, q->name, f,
+                   1e6 * q->t_min[f], 1e6 * q->t_max[f], q->ks.off3[f + 1] - q->ks.off3[f],
+                   q->ks.off2[f + 1] - q->ks.off2[f], q->n_pts[f], q->evals[f], q->n_out[f]);
+        }
+        free(rows);
+    }
     for (i = 0; i < n_seq; i++) {
         int f;
+        free(seqs[i].t_min);
+        free(seqs[i].t_max);
+        free(seqs[i].evals);
+        free(seqs[i].n_out);
         for (f = 0; f < seqs[i].ks.n_frames; f++) free(seqs[i].scan[f]);
         free(seqs[i].scan);
         free(seqs[i].n_pts);

@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Worst-case time and instruction count per frame over every development frame (docs/PERFORMANCE.md).
+
+  tools/worst_case.py --bin build/host-release --root ../shared/data/kitti_tracking
+                      [--aarch64 build/aarch64] [--top 10] [--passes 5]
+
+1. host, native: good-soak --worst (fuser + tracker of every frame, the minimum over the passes: the
+   frame's own cost without the shared machine's noise, and the maximum);
+2. host, valgrind --tool=callgrind: good-soak --callgrind, one dump per frame: the instructions (Ir)
+   of the fuser + tracker calls of every frame, exact and repeatable;
+3. aarch64 (optional): the cross-built good-soak --worst under qemu-user (emulated time: an order
+   comparison between frames, not the time on an ARM board).
+Each part prints its worst frames, with the frames with and without a LiDAR scan apart (KITTI has
+scans for 0001 frames 0-30 only here)."""
+import argparse
+import glob
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def soak(cmd_prefix, exe, root, extra):
+    cmd = cmd_prefix + [exe, "--root", root] + extra
+    t0 = time.time()
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        print(" ".join(cmd))
+        print(r.stdout[-3000:], r.stderr[-3000:])
+        sys.exit(1)
+    return r.stdout, time.time() - t0
+
+
+def worst_table(out):
+    i = out.index("worst-case frames:")
+    return out[i:].strip()
+
+
+def has_scan(root, seq, frame):
+    return os.path.exists(os.path.join(root, "training", "velodyne", seq, f"{frame:06d}.bin"))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", required=True, help="host build (release: build/host-release)")
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--aarch64", help="aarch64 build folder (build/aarch64)")
+    ap.add_argument("--top", type=int, default=10)
+    ap.add_argument("--passes", type=int, default=5)
+    a = ap.parse_args()
+    exe = os.path.join(a.bin, "tools", "good-soak")
+    if not os.path.isdir(a.root):
+        print(f"SKIPPED: {a.root} not found")
+        return 77
+
+    print(f"## 1. host, native ({a.passes} passes)\n")
+    out, dt = soak([], exe, a.root, ["--passes", str(a.passes), "--worst", str(a.top), "--every", "1000"])
+    print(worst_table(out), f"\n\n({dt:.0f} s)\n")
+    out, dt = soak([], exe, a.root, ["--passes", str(a.passes), "--worst", str(a.top), "--every", "1000",
+                                     "--no-scans"])
+    print("without the LiDAR scans (every frame as the 4,516 dev frames without one are):\n")
+    print(worst_table(out), f"\n\n({dt:.0f} s)\n")
+
+    print("## 2. host, callgrind (instructions of good_fuser_step + good_track_step per frame)\n")
+    if shutil.which("valgrind") is None:
+        print("valgrind not found: skipped")
+    else:
+        with tempfile.TemporaryDirectory() as d:
+            cg = os.path.join(d, "cg.out")
+            t0 = time.time()
+            r = subprocess.run(["valgrind", "--tool=callgrind", "--collect-atstart=no", "--dump-instr=no",
+                                f"--callgrind-out-file={cg}", exe, "--root", a.root, "--passes", "1",
+                                "--every", "1000", "--callgrind"], capture_output=True, text=True)
+            if r.returncode != 0:
+                print(r.stdout[-2000:], r.stderr[-2000:])
+                return 1
+            rows = []
+            for f in glob.glob(cg + ".*"):
+                label = ir = None
+                with open(f) as fh:
+                    for line in fh:
+                        if line.startswith("desc: Trigger: Client Request: "):
+                            label = line[len("desc: Trigger: Client Request: "):].strip()
+                        elif line.startswith("summary: "):
+                            ir = int(line.split()[1])
+                            break
+                m = re.fullmatch(r"(\S+) (\d+)", label or "")
+                if m and ir is not None:
+                    rows.append((ir, m[1], int(m[2])))
+            dt = time.time() - t0
+        rows.sort(reverse=True)
+        total = sum(r[0] for r in rows)
+        print(f"{len(rows)} frames, {total:,} instructions, mean {total / max(len(rows), 1):,.0f} per frame "
+              f"({dt:.0f} s under valgrind)\n")
+        for title, sel in (("all frames", rows), ("frames without a scan", [r for r in rows if not has_scan(a.root, r[1], r[2])])):
+            print(f"{title}:\n\n| rank | sequence | frame | instructions | scan |\n|---:|---|---:|---:|---|")
+            for k, (ir, seq, fr) in enumerate(sel[:a.top]):
+                print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {'yes' if has_scan(a.root, seq, fr) else 'no'} |")
+            print()
+
+    if a.aarch64:
+        print("## 3. aarch64 under qemu-user (emulated time)\n")
+        ctest = open(os.path.join(a.aarch64, "tests", "CTestTestfile.cmake")).read()
+        m = re.search(r'add_test\(\[=\[test_core\]=\] ((?:"[^"]*" )+)"[^"]*test_core"', ctest)
+        emu = re.findall(r'"([^"]*)"', m[1]) if m else []
+        exe_a = os.path.join(a.aarch64, "tools", "good-soak")
+        out, dt = soak(emu, exe_a, a.root, ["--passes", "2", "--worst", str(a.top), "--every", "1000"])
+        print(worst_table(out), f"\n\n({dt:.0f} s; emulator: {' '.join(emu[:3])} ...)\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
