@@ -7,6 +7,8 @@
 #   host-asan     the same under ASan + UBSan
 #   aarch64       cross-built, tests under qemu-user
 #   armhf         cross-built (32-bit), tests under qemu-user
+#   fuzz          clang, ASan + UBSan: the libFuzzer harnesses over their seeds and regressions, a brief
+#                 fuzz run of each, and the static analysis (cppcheck, MISRA baseline, clang-tidy)
 # Ends with one line "total: N passed, N failed" (every configuration's tests).
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -54,6 +56,7 @@ run_cfg host-debug test
 run_cfg host-asan test
 run_cfg aarch64 test
 run_cfg armhf test
+run_cfg fuzz test
 echo
 echo "elapsed: $(( $(date +%s) - start )) s"
 [ "${#failed_cfgs[@]}" -eq 0 ] || echo "failed configurations: ${failed_cfgs[*]}"
