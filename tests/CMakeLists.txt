@@ -199,9 +199,10 @@ if(GOOD_WITH_LCM AND TARGET good_io_lcm)
   endif()
   # ---- fault injection in replay (issue 8): camera / LiDAR dropout, late and out-of-order 2D, clock jumps,
   # a calibration change, an all-NaN sweep, on the bundled log (docs/RELIABILITY.md)
-  if(TARGET good-replay AND TARGET lcm2kitti)
+  if(TARGET good-replay AND TARGET lcm2kitti AND EXISTS "${PROJECT_SOURCE_DIR}/.venv/bin/python")
     add_test(NAME replay_faults
-             COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_faults.py ${PROJECT_BINARY_DIR}
+             COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/check_faults.py
+                     ${PROJECT_BINARY_DIR}
                      ${PROJECT_SOURCE_DIR}/examples/data/kitti_0001/0001_0-149.lcmlog)
     set_tests_properties(replay_faults PROPERTIES LABELS "integration;nomalloc" TIMEOUT 600)
     if(CMAKE_CROSSCOMPILING)
