@@ -26,7 +26,9 @@
  * and the K frames with the largest minimum, with what is in them. --callgrind: under valgrind
  * --tool=callgrind --collect-atstart=no, only the fuser + tracker calls are collected and a dump
  * is written after each frame, labelled "SEQ FRAME" (tools/worst_case.py reads the dumps: the
- * instructions of every frame); without valgrind the requests do nothing.
+ * instructions of every frame); without valgrind the requests do nothing. --callgrind also calls
+ * good_soak_mark_begin / _end around each frame, for the qemu plugin tools/qemu_insn.c (the
+ * instructions of each frame of a cross build under qemu-user).
  * --fault heap|drift|leak injects one fault in pass 2 (first sequence, frame 0), to show that
  * each check fires: a malloc + free inside the guarded calls; the frame's input 3D boxes moved by
  * 1 mm along x (restored after the frame); 4 MB allocated, touched and never freed (outside the guard).
@@ -68,6 +70,19 @@ typedef struct worst_row {
     int seq, frame;
     double t;
 } worst_row_t;
+
+/* --callgrind: frame markers for tools/qemu_insn.c (a qemu plugin finds them by symbol); kept out of line */
+void good_soak_mark_begin(void);
+void good_soak_mark_end(void);
+static volatile int g_mark;
+__attribute__((noinline)) void good_soak_mark_begin(void)
+{
+    g_mark = 1;
+}
+__attribute__((noinline)) void good_soak_mark_end(void)
+{
+    g_mark = 2;
+}
 
 static int by_time_desc(const void *a, const void *b)
 {
@@ -355,6 +370,7 @@ int main(int argc, char **argv)
                 double tf = 0.0;
                 if (callgrind) {
                     CALLGRIND_TOGGLE_COLLECT;
+                    good_soak_mark_begin();
                 }
                 if (worst > 0) {
                     tf = now_s();
@@ -381,6 +397,7 @@ int main(int argc, char **argv)
                 }
                 if (callgrind) {
                     char label[48];
+                    good_soak_mark_end();
                     CALLGRIND_TOGGLE_COLLECT;
                     snprintf(label, sizeof label, "%.15s %d", q->name, f);
                     CALLGRIND_DUMP_STATS_AT(label);

@@ -10,7 +10,8 @@
 2. host, valgrind --tool=callgrind: good-soak --callgrind, one dump per frame: the instructions (Ir)
    of the fuser + tracker calls of every frame, exact and repeatable;
 3. aarch64 (optional): the cross-built good-soak --worst under qemu-user (emulated time: an order
-   comparison between frames, not the time on an ARM board).
+   comparison between frames, not the time on an ARM board), and --callgrind under qemu-user with
+   the plugin tools/qemu_insn.c (compiled here with cc): the guest (aarch64) instructions per frame.
 Each part prints its worst frames, with the frames with and without a LiDAR scan apart (KITTI has
 scans for 0001 frames 0-30 only here)."""
 import argparse
@@ -65,6 +66,7 @@ def main():
     print("without the LiDAR scans (every frame as the 4,516 dev frames without one are):\n")
     print(worst_table(out), f"\n\n({dt:.0f} s)\n")
 
+    order = []
     print("## 2. host, callgrind (instructions of good_fuser_step + good_track_step per frame)\n")
     if shutil.which("valgrind") is None:
         print("valgrind not found: skipped")
@@ -79,7 +81,8 @@ def main():
                 print(r.stdout[-2000:], r.stderr[-2000:])
                 return 1
             rows = []
-            for f in glob.glob(cg + ".*"):
+            order = []
+            for f in sorted(glob.glob(cg + ".*"), key=lambda p: int(p.rsplit(".", 1)[1]) if p.rsplit(".", 1)[1].isdigit() else -1):
                 label = ir = None
                 with open(f) as fh:
                     for line in fh:
@@ -91,6 +94,7 @@ def main():
                 m = re.fullmatch(r"(\S+) (\d+)", label or "")
                 if m and ir is not None:
                     rows.append((ir, m[1], int(m[2])))
+                    order.append((m[1], int(m[2])))
             dt = time.time() - t0
         rows.sort(reverse=True)
         total = sum(r[0] for r in rows)
@@ -110,6 +114,30 @@ def main():
         exe_a = os.path.join(a.aarch64, "tools", "good-soak")
         out, dt = soak(emu, exe_a, a.root, ["--passes", "2", "--worst", str(a.top), "--every", "1000"])
         print(worst_table(out), f"\n\n({dt:.0f} s; emulator: {' '.join(emu[:3])} ...)\n")
+        qemu = shutil.which(os.path.basename(emu[0]).replace("-static", "")) if emu else None
+        if qemu is None or shutil.which("cc") is None:
+            print("aarch64 instructions: no dynamic qemu-aarch64 or no cc: skipped")
+            return 0
+        with tempfile.TemporaryDirectory() as d:
+            so, txt = os.path.join(d, "qemu-insn.so"), os.path.join(d, "insn.txt")
+            subprocess.run(["cc", "-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-o", so,
+                            os.path.join(os.path.dirname(os.path.abspath(__file__)), "qemu_insn.c")], check=True)
+            t0 = time.time()
+            soak([qemu, "-plugin", f"{so},out={txt}"] + emu[1:], exe_a, a.root,
+                 ["--passes", "1", "--every", "1000", "--callgrind"])
+            counts = [int(x) for x in open(txt).read().split()]
+            dt = time.time() - t0
+        print(f"aarch64 instructions (qemu plugin tools/qemu_insn.c), {len(counts)} frames, mean "
+              f"{sum(counts) / max(len(counts), 1):,.0f} per frame ({dt:.0f} s):\n")
+        if len(counts) != len(order):
+            print(f"(frame order unknown: {len(order)} frames under callgrind)")
+            return 1
+        arows = sorted(zip(counts, [o[0] for o in order], [o[1] for o in order]), reverse=True)
+        for title, sel in (("all frames", arows), ("frames without a scan", [r for r in arows if not has_scan(a.root, r[1], r[2])])):
+            print(f"{title}:\n\n| rank | sequence | frame | aarch64 instructions | scan |\n|---:|---|---:|---:|---|")
+            for k, (ir, seq, fr) in enumerate(sel[:a.top]):
+                print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {'yes' if has_scan(a.root, seq, fr) else 'no'} |")
+            print()
     return 0
 
 
