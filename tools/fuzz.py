@@ -11,7 +11,7 @@ executions, exec/s, coverage (edges, features), corpus size and findings.
 Each harness reads tests/fuzz/corpus/<h> (seeds from the bundled KITTI log,
 read-only) and tests/fuzz/regressions/<h> (inputs of past findings); new
 inputs go to WORK/<h>, findings (crash-*, leak-*, timeout-*, oom-*) to
-WORK/<h>-findings. A finding makes the exit status 1: reproduce it with
+WORK/<h>-findings (SIGINT stops a run early with its figures). A finding makes the exit status 1: reproduce it with
 `<bin>/<h> FILE`, fix it, and copy the file into tests/fuzz/regressions/<h>.
 """
 import argparse
@@ -111,7 +111,8 @@ def run(bindir, h, args):
     new = sorted(f for f in set(os.listdir(found)) - before if FINDING.match(f))
     stats["findings"] = [os.path.join(found, f) for f in new]
     stats["exit"] = p.returncode
-    if p.returncode != 0 and not new:
+    stats["interrupted"] = p.returncode == 72 and not new  # libFuzzer's exit code after SIGINT
+    if p.returncode != 0 and not new and not stats["interrupted"]:
         stats["findings"].append(f"exit {p.returncode}")
     if stats["findings"]:
         sys.stdout.write("".join(tail[-25:]))
@@ -142,6 +143,7 @@ def main():
         return 1
     rows = [run(args.bin, h, args) for h in hs]
     print(f"\n| harness | executions | seconds | exec/s | edges (cov) | features (ft) | corpus | findings |")
+    # (a run stopped with SIGINT keeps its figures: libFuzzer prints them and exits 72)
     print("|---|---:|---:|---:|---:|---:|---:|---|")
     for r in rows:
         eps = r.get("average_exec_per_sec", int(r.get("execs", 0) / max(r["seconds"], 1e-9)))
