@@ -40,19 +40,30 @@ ${emu[@]+"${emu[@]}"} "$bin/tools/kitti2lcm" --root "$root" --seq 0001 --det3d p
   --out "$tmp/in.lcmlog" || exit 1
 ${emu[@]+"${emu[@]}"} "$bin/tools/good-replay" "$tmp/in.lcmlog" "$tmp/replay.lcmlog" --quiet || exit 1
 
-ip netns exec "$ns" ${emu[@]+"${emu[@]}"} "$bin/tests/good-node-heapcheck" --url "$url" --warmup 3 --max-seconds 90 >"$tmp/node.out" 2>&1 &
-node=$!
-ip netns exec "$ns" lcm-logger --lcm-url="$url" -c 'GOOD_OBJECTS|GOOD_CALIB|GOOD_DIAG' -f "$tmp/rx.lcmlog" \
-  >/dev/null 2>&1 &
-logger=$!
-sleep 1
-# GOOD_PLAY_SPEED: playback speed (default 0.5: half the recorded speed, so that a debug or
-# sanitizer build of the node keeps up on a shared 2-core machine; slower for emulated runs)
-ip netns exec "$ns" lcm-logplayer --lcm-url="$url" --speed="${GOOD_PLAY_SPEED:-0.5}" "$tmp/in.lcmlog" >/dev/null 2>&1 || { echo "lcm-logplayer failed"; exit 1; }
-sleep 0.5
-kill -TERM "$node"; wait "$node"; rc=$?; node=""
-kill -INT "$logger"; wait "$logger" 2>/dev/null; logger=""
-cat "$tmp/node.out"
+run_node() {
+  rm -f "$tmp/rx.lcmlog"
+  ip netns exec "$ns" ${emu[@]+"${emu[@]}"} "$bin/tests/good-node-heapcheck" --url "$url" --warmup 3 --max-seconds 90 >"$tmp/node.out" 2>&1 &
+  node=$!
+  ip netns exec "$ns" lcm-logger --lcm-url="$url" -c 'GOOD_OBJECTS|GOOD_CALIB|GOOD_DIAG' -f "$tmp/rx.lcmlog" \
+    >/dev/null 2>&1 &
+  logger=$!
+  sleep 1
+  # GOOD_PLAY_SPEED: playback speed (default 0.5: half the recorded speed, so that a debug or
+  # sanitizer build of the node keeps up on a shared 2-core machine; slower for emulated runs)
+  ip netns exec "$ns" lcm-logplayer --lcm-url="$url" --speed="${GOOD_PLAY_SPEED:-0.5}" "$tmp/in.lcmlog" >/dev/null 2>&1 || { echo "lcm-logplayer failed"; exit 1; }
+  sleep 0.5
+  kill -TERM "$node"; wait "$node"; rc=$?; node=""
+  kill -INT "$logger"; wait "$logger" 2>/dev/null; logger=""
+  cat "$tmp/node.out"
+}
+run_node
+# UDP loss in the kernel (seen once in a sanitizer build under load: 20 of 988 packets, one scan
+# incomplete) is the transport's, not the node's: the node reports it, and the run is repeated once.
+# Every check below is made on the repeated run.
+if grep -Eq "points incomplete [1-9]|sweep id gaps [1-9]" "$tmp/node.out"; then
+  echo "transport loss reported by the node (UDP, in the kernel): running once more"
+  run_node
+fi
 [ "$rc" -eq 0 ] || { echo "FAIL: good-node exited with $rc"; exit 1; }
 
 ${emu[@]+"${emu[@]}"} "$bin/tools/lcm2kitti" "$tmp/rx.lcmlog" "$tmp/node.txt" --calib "$calib" 2>/dev/null || { echo "FAIL: lcm2kitti (node)"; exit 1; }
