@@ -77,6 +77,17 @@ static void check_identity(const good_fuse_stats_t *s)
                                      s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d);
     assert_int_equal(s->n_unmatched_2d, s->n_added + s->add_off + s->add_ineligible + s->add_explained +
                                             s->add_horizon + s->add_no_points + s->add_duplicate + s->add_capacity);
+    assert_int_equal(s->n_out, s->n_refined + s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_added);
+    /* the library's own check agrees, and fails on a counter one off */
+    assert_true(good_fuse_stats_consistent(s));
+    {
+        good_fuse_stats_t t = *s;
+        t.n_deleted++;
+        assert_false(good_fuse_stats_consistent(&t));
+        t = *s;
+        t.add_duplicate++;
+        assert_false(good_fuse_stats_consistent(&t));
+    }
 }
 
 static void test_pipeline_empty_frame_is_fine(void **state)

@@ -51,6 +51,14 @@ static void check_accounting(const good_track_stats_t *s, size_t n_out)
     assert_int_equal(s->n_in, s->drop_invalid + s->drop_class + s->drop_capacity + s->drop_output +
                                   s->n_out_confirmed + s->n_out_tentative + s->n_out_untracked);
     assert_int_equal(n_out, s->n_out_confirmed + s->n_out_tentative + s->n_out_untracked + s->n_out_coast);
+    /* the library's own check agrees, and fails on a counter one off */
+    assert_true(good_track_stats_consistent(s, n_out));
+    assert_false(good_track_stats_consistent(s, n_out + 1u));
+    {
+        good_track_stats_t t = *s;
+        t.n_out_confirmed++;
+        assert_false(good_track_stats_consistent(&t, n_out));
+    }
 }
 
 static good_status_t step(int64_t t_us, const good_object_t *in, size_t n, const good_pose3_t *T, size_t *n_out,

@@ -23,14 +23,7 @@
 #include "good/good.h"
 #include "good/good_pipeline.h"
 #include "kitti_io.h"
-
-static int64_t clock_us(void *ctx)
-{
-    struct timespec ts;
-    (void)ctx;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
+#include "tool_clock.h"
 
 static double now_ms(void)
 {
@@ -92,7 +85,7 @@ int main(int argc, char **argv)
         return 1;
     }
     good_fuser_config_default(&cfg);
-    cfg.clock_us = clock_us;
+    cfg.clock_us = tool_clock_us;
     if (good_fuser_init(&fuser, &cfg, &ks.good_calib) < 0) {
         return 1;
     }

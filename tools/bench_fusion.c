@@ -21,14 +21,7 @@
 #include "good/good.h"
 #include "good/good_pipeline.h"
 #include "kitti_io.h"
-
-static int64_t clock_us(void *ctx)
-{
-    struct timespec ts;
-    (void)ctx;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
+#include "tool_clock.h"
 
 static double now_ns(void)
 {
@@ -68,7 +61,7 @@ int main(int argc, char **argv)
     double *t_step, *t_match, *t_ref, t_ref_sum = 0.0;
     char *tok;
     good_fuser_config_default(&cfg);
-    cfg.clock_us = clock_us;
+    cfg.clock_us = tool_clock_us;
     for (i = 1; i < argc; i++) {
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(argv[i], "--root") == 0 && v) root = argv[++i];

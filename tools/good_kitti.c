@@ -24,6 +24,7 @@
 #include "fuse_cli.h"
 #include "can_out.h"
 #include "kitti_io.h"
+#include "tool_clock.h"
 
 static void usage(void)
 {
@@ -71,14 +72,6 @@ static int calib_delta_arg(double D[12], const char *v, int is_rot)
     }
     memcpy(D, out, sizeof out);
     return 0;
-}
-
-static int64_t clock_us(void *ctx)
-{
-    struct timespec ts;
-    (void)ctx;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
 typedef struct totals {
@@ -140,7 +133,7 @@ int main(int argc, char **argv)
 
     fuse_cli_init(&opt, argc, argv);
     can_out_init(&can);
-    opt.cfg.clock_us = clock_us;
+    opt.cfg.clock_us = tool_clock_us;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -266,7 +259,7 @@ int main(int argc, char **argv)
                 n_scans++;
             }
         }
-        t0 = clock_us(NULL);
+        t0 = tool_clock_us(NULL);
         st = good_fuser_step(&fuser, &fr, fused, GOOD_MAX_OBJECTS, &no, &s);
         if (st >= 0 && opt.track) {
             /* the tracker after the fuser: tracked boxes replace their detections */
@@ -295,7 +288,7 @@ int main(int argc, char **argv)
                 ts_tot.n_out_coast += ts.n_out_coast;
             }
         }
-        t1 = clock_us(NULL);
+        t1 = tool_clock_us(NULL);
         if (st < 0) {
             fprintf(stderr, "good-kitti: frame %d: %s\n", frame, good_status_str(st));
             return 1;

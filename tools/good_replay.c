@@ -41,14 +41,8 @@
 #include "fuse_cli.h"
 #include "heap_guard.h"
 #include "lcm_fault.h"
-
-static int64_t clock_us(void *ctx)
-{
-    struct timespec ts;
-    (void)ctx;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
+#include "lcm_log.h"
+#include "tool_clock.h"
 
 /* Everything one replay owns (static storage: the states are large). */
 typedef struct replay {
@@ -78,18 +72,6 @@ typedef struct replay {
 } replay_t;
 
 static replay_t g_r;
-
-static int put(replay_t *r, int64_t ts, const char *ch, const void *data, size_t len)
-{
-    lcm_eventlog_event_t ev;
-    memset(&ev, 0, sizeof ev);
-    ev.timestamp = ts;
-    ev.channellen = (int32_t)strlen(ch);
-    ev.channel = (char *)(uintptr_t)ch;
-    ev.datalen = (int32_t)len;
-    ev.data = (void *)(uintptr_t)data;
-    return lcm_eventlog_write_event(r->out, &ev) == 0 ? 0 : -1;
-}
 
 /* (Re)initialise the fuser for a new calibration (the tracker only at the first: the tracks, in the LiDAR
  * frame, stay valid). A calibration the fuser refuses leaves the previous one in use (counted). */
@@ -131,7 +113,7 @@ static int use_calib(replay_t *r, const good_calib_t *calib, uint32_t seq)
     return 0;
 }
 
-/* The accounting identities of good_pipeline.h for one frame. */
+/* The accounting identities of good_pipeline.h for one frame, and its input counts. */
 static bool fuse_identities_hold(const good_fuse_stats_t *s, const good_frame_t *f)
 {
     size_t n2 = 0;
@@ -139,14 +121,7 @@ static bool fuse_identities_hold(const good_fuse_stats_t *s, const good_frame_t 
     for (c = 0; c < GOOD_MAX_CAMERAS; c++) {
         n2 += f->cam[c].n_boxes;
     }
-    return s->n_in_3d == f->n_boxes3d && s->n_in_2d == n2 &&
-           s->n_in_3d == s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity + s->n_refined +
-                             s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_deleted + s->drop_3d_output &&
-           s->n_in_2d == s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity + s->drop_2d_camera +
-                             s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d &&
-           s->n_unmatched_2d == s->n_added + s->add_off + s->add_ineligible + s->add_explained + s->add_horizon +
-                                    s->add_no_points + s->add_duplicate + s->add_capacity &&
-           s->n_out == s->n_refined + s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_added;
+    return s->n_in_3d == f->n_boxes3d && s->n_in_2d == n2 && good_fuse_stats_consistent(s);
 }
 
 /* One emitted frame: fuse, the post-fuser steps, encode, write. */
@@ -168,12 +143,12 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
         r->no_calib++; /* nothing to fuse with before the first calibration */
         return 0;
     }
-    t0 = clock_us(NULL);
+    t0 = tool_clock_us(NULL);
     if (r->check) {
         good_heap_guard_begin();
     }
     st = good_fuser_step(&r->fuser, f, fused, GOOD_MAX_OBJECTS, &n, &s);
-    t1 = clock_us(NULL);
+    t1 = tool_clock_us(NULL);
     if (st < 0) {
         r->fuse_errors++;
         n = 0;
@@ -185,9 +160,7 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
         good_track_stats_t tst;
         if (good_track_step(&r->tracker, f->t_us, fused, n, NULL, tracked, sizeof tracked / sizeof tracked[0], &nt,
                             &tst) >= 0) {
-            if (r->check && (tst.n_in != n || tst.n_in != tst.drop_invalid + tst.drop_class + tst.drop_capacity +
-                                                           tst.drop_output + tst.n_out_confirmed +
-                                                           tst.n_out_tentative + tst.n_out_untracked)) {
+            if (r->check && (tst.n_in != n || !good_track_stats_consistent(&tst, nt))) {
                 fprintf(stderr, "good-replay: check: frame %lld: tracker accounting broken\n", (long long)f->t_us);
                 r->check_failures++;
             }
@@ -206,9 +179,9 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     if (st >= 0 && can_out_frame(&r->can, objs, n, f->t_us) < 0) {
         return -1; /* the CAN log could not be written (a full bus queue is counted, not an error) */
     }
-    t2 = clock_us(NULL);
+    t2 = tool_clock_us(NULL);
     if (good_lcm_io_encode_objects(&r->io, f->t_us, info->sweep_id, info->cameras_present, objs, n, &data, &len) < 0 ||
-        put(r, ts, r->io.cfg.ch_objects, data, len) != 0) {
+        lcm_log_put(r->out, ts, r->io.cfg.ch_objects, data, len) != 0) {
         return -1;
     }
     memset(&d, 0, sizeof d);
@@ -220,12 +193,13 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     d.rx_gaps = -1;
     if (r->timings) {
         d.t_decode_us = good_lcm_io_take_decode_us(&r->io);
-        d.t_encode_us = clock_us(NULL) - t2;
+        d.t_encode_us = tool_clock_us(NULL) - t2;
     }
-    if (good_lcm_io_encode_diag(&r->io, &d, &data, &len) < 0 || put(r, ts, r->io.cfg.ch_diag, data, len) != 0) {
+    if (good_lcm_io_encode_diag(&r->io, &d, &data, &len) < 0 ||
+        lcm_log_put(r->out, ts, r->io.cfg.ch_diag, data, len) != 0) {
         return -1;
     }
-    t3 = clock_us(NULL);
+    t3 = tool_clock_us(NULL);
     r->t_fuse += t1 - t0;
     r->t_track += t2 - t1;
     r->t_encode += t3 - t2;
@@ -271,7 +245,7 @@ static int process_event(void *ctx, int64_t ts, const char *channel, const void 
     replay_t *r = (replay_t *)ctx;
     good_status_t st;
     uint32_t seq;
-    int64_t t0 = clock_us(NULL);
+    int64_t t0 = tool_clock_us(NULL);
     if (r->check) {
         good_heap_guard_begin();
     }
@@ -282,7 +256,7 @@ static int process_event(void *ctx, int64_t ts, const char *channel, const void 
         if (st != GOOD_ERR_RANGE && strcmp(channel, r->io.cfg.ch_det3d) == 0) r->acc3d++;
         if (st != GOOD_ERR_RANGE && strcmp(channel, r->io.cfg.ch_det2d) == 0) r->acc2d++;
     }
-    r->t_decode += clock_us(NULL) - t0;
+    r->t_decode += tool_clock_us(NULL) - t0;
     r->last_event_ts = ts;
     if (strcmp(channel, r->io.cfg.ch_calib) == 0) {
         const good_calib_t *c = good_lcm_io_calib(&r->io, &seq);
@@ -293,7 +267,7 @@ static int process_event(void *ctx, int64_t ts, const char *channel, const void 
             }
         }
         /* copied through when the fuser runs with it (lcm2kitti converts the boxes with it) */
-        if (c != NULL && seq == r->calib_seq && put(r, ts, channel, data, len) != 0) {
+        if (c != NULL && seq == r->calib_seq && lcm_log_put(r->out, ts, channel, data, len) != 0) {
             return -1;
         }
     }
@@ -364,8 +338,8 @@ int main(int argc, char **argv)
         return 2;
     }
     if (r->timings) {
-        r->opt.cfg.clock_us = clock_us;
-        r->io.clock_us = clock_us;
+        r->opt.cfg.clock_us = tool_clock_us;
+        r->io.clock_us = tool_clock_us;
     }
     r->col_ws = malloc(good_collector_workspace_bytes(&r->ccfg) + 1u);
     if (r->col_ws == NULL || (st = good_collector_init(&r->col, &r->ccfg, r->col_ws,
@@ -375,7 +349,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (r->timings) {
-        r->io.clock_us = clock_us; /* io_init cleared it */
+        r->io.clock_us = tool_clock_us; /* io_init cleared it */
     }
     if (can_out_open(&r->can) < 0) {
         return 1;
@@ -395,14 +369,14 @@ int main(int argc, char **argv)
         return 1;
     }
     progress = progress || (!quiet && isatty(2));
-    wall0 = t_start = clock_us(NULL);
+    wall0 = t_start = tool_clock_us(NULL);
     next_progress = wall0 + 2000000;
     for (;;) {
         lcm_eventlog_event_t *ev;
         int k;
-        int64_t t0 = clock_us(NULL), t1;
+        int64_t t0 = tool_clock_us(NULL), t1;
         ev = lcm_eventlog_read_next_event(in);
-        t1 = clock_us(NULL);
+        t1 = tool_clock_us(NULL);
         r->t_read += t1 - t0;
         if (ev == NULL) {
             break;
@@ -412,7 +386,7 @@ int main(int argc, char **argv)
             ts0 = ev->timestamp;
         }
         if (realtime) {
-            const int64_t due = wall0 + (ev->timestamp - ts0), now = clock_us(NULL);
+            const int64_t due = wall0 + (ev->timestamp - ts0), now = tool_clock_us(NULL);
             if (due > now) {
                 struct timespec d;
                 d.tv_sec = (time_t)((due - now) / 1000000);
@@ -430,8 +404,8 @@ int main(int argc, char **argv)
             return 1;
         }
         lcm_eventlog_free_event(ev);
-        if (progress && clock_us(NULL) >= next_progress) {
-            const double s = (double)(clock_us(NULL) - t_start) * 1e-6;
+        if (progress && tool_clock_us(NULL) >= next_progress) {
+            const double s = (double)(tool_clock_us(NULL) - t_start) * 1e-6;
             fprintf(stderr, "good-replay: %llu frames, %.0f%% of the log, %.0f frames/s\n",
                     (unsigned long long)r->frames, in_size > 0 ? 100.0 * (double)ftell(in->f) / (double)in_size : 0.0,
                     (double)r->frames / s);
@@ -452,7 +426,7 @@ int main(int argc, char **argv)
     lcm_eventlog_destroy(r->out);
     {
         const good_lcm_counters_t *c = good_collector_counters(&r->col);
-        const double wall_s = (double)(clock_us(NULL) - t_start) * 1e-6;
+        const double wall_s = (double)(tool_clock_us(NULL) - t_start) * 1e-6;
         const double busy = (double)(r->t_read + r->t_decode + r->t_fuse + r->t_track + r->t_encode);
         if (!quiet) {
             fprintf(stderr,

@@ -22,19 +22,13 @@
 
 #include "good/good_lcm.h"
 #include "kitti_io.h"
+#include "lcm_log.h"
 
 static unsigned char g_buf[GOOD_LCM_TX_BYTES];
 
 static int put(lcm_eventlog_t *log, int64_t ts, const char *ch, const void *data, size_t len)
 {
-    lcm_eventlog_event_t ev;
-    memset(&ev, 0, sizeof ev);
-    ev.timestamp = ts;
-    ev.channellen = (int32_t)strlen(ch);
-    ev.channel = (char *)(uintptr_t)ch;
-    ev.datalen = (int32_t)len;
-    ev.data = (void *)(uintptr_t)data;
-    if (lcm_eventlog_write_event(log, &ev) != 0) {
+    if (lcm_log_put(log, ts, ch, data, len) != 0) {
         fprintf(stderr, "kitti2lcm: write failed\n");
         return -1;
     }

@@ -47,6 +47,7 @@
 #include "fuse_cli.h"
 #include "heap_guard.h"
 #include "kitti_io.h"
+#include "tool_clock.h"
 #ifdef GOOD_HAVE_CALLGRIND
 #include <valgrind/callgrind.h>
 #else
@@ -88,14 +89,6 @@ static int by_time_desc(const void *a, const void *b)
 {
     const double x = ((const worst_row_t *)a)->t, y = ((const worst_row_t *)b)->t;
     return x < y ? 1 : (x > y ? -1 : 0);
-}
-
-static int64_t clock_us(void *ctx)
-{
-    struct timespec ts;
-    (void)ctx;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
 static double now_s(void)
@@ -216,7 +209,7 @@ int main(int argc, char **argv)
     struct stat sb;
 
     fuse_cli_init(&opt, argc, argv);
-    opt.cfg.clock_us = clock_us;
+    opt.cfg.clock_us = tool_clock_us;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;

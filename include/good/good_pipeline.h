@@ -204,6 +204,13 @@ good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_obje
 /** @brief The 3x4 matrix taking LiDAR points to pixels: P * [R | t]. */
 void good_camera_matrix(const good_camera_t *cam, float M_img_lidar[12]);
 
+/**
+ * @brief The accounting identities of the file comment (and n_out = refined + matched-unrefined +
+ *        refine-skipped + kept + added) hold for s: what replay --check, the fuzzers and a deployment's
+ *        self-check test. Pure, no side effect.
+ */
+bool good_fuse_stats_consistent(const good_fuse_stats_t *s);
+
 /** @brief Normalise a raw score. */
 float good_score_normalise(const good_score_map_t *m, float raw);
 

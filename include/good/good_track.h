@@ -200,6 +200,12 @@ good_status_t good_track_init(good_track_state_t *st, const good_track_config_t 
 good_status_t good_track_reset(good_track_state_t *st);
 
 /**
+ * @brief The accounting identity of the file comment holds for s, with n_out the objects step wrote.
+ *        Pure, no side effect.
+ */
+bool good_track_stats_consistent(const good_track_stats_t *s, size_t n_out);
+
+/**
  * @brief One frame: predict to t_us, associate, update, birth / death, emit.
  * @param[in,out] st   initialised state
  * @param[in] t_us     frame time (us); should increase (see the file comment for what happens if not)

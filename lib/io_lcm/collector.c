@@ -149,10 +149,24 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
     return free_sl;
 }
 
+/* Every 2D message still queued is one no sweep will claim (counted). */
+static void drop_queued_2d(good_collector_t *c)
+{
+    uint8_t cam, q;
+    for (cam = 0; cam < c->cfg->n_cameras; cam++) {
+        for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
+            if (c->queue[cam][q].used) {
+                c->queue[cam][q].used = false;
+                c->cnt.drop_unmatched_2d++;
+            }
+        }
+    }
+}
+
 /* The sensor clock jumped back: every pending input is of the old timeline (dropped, counted). */
 static void time_reset(good_collector_t *c)
 {
-    uint8_t s, cam, q;
+    uint8_t s;
     for (s = 0; s < c->cfg->n_slots; s++) {
         good_collector_slot_t *sl = &c->slot[s];
         if (sl->open) {
@@ -165,14 +179,7 @@ static void time_reset(good_collector_t *c)
             sl->open = false;
         }
     }
-    for (cam = 0; cam < c->cfg->n_cameras; cam++) {
-        for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
-            if (c->queue[cam][q].used) {
-                c->queue[cam][q].used = false;
-                c->cnt.drop_unmatched_2d++;
-            }
-        }
-    }
+    drop_queued_2d(c);
     c->have_emitted = false;
     c->cnt.n_time_resets++;
 }
@@ -217,7 +224,7 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
 {
     good_collector_slot_t *sl;
     size_t k;
-    uint8_t s, cam;
+    uint8_t cam;
     GOOD_ASSERT_OR_RETURN(c != NULL && c->cfg != NULL && (boxes != NULL || n == 0u), GOOD_ERR_INVAL);
     c->cnt.rx_messages++;
     if (c->have_emitted && c->cfg->resync_us > 0 && t_us < c->last_t_us - c->cfg->resync_us) {
@@ -236,17 +243,21 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
         c->cnt.drop_duplicate++;
         return GOOD_ERR_RANGE;
     }
-    /* another sweep with the same time: the 2D messages could not tell them apart (found by fuzz_assembly) */
-    for (s = 0; s < c->cfg->n_slots; s++) {
-        if (c->slot[s].open && c->slot[s].has3d && c->slot[s].t_us == t_us) {
-            c->cnt.drop_duplicate++;
-            return GOOD_ERR_RANGE;
+    {
+        /* another pending sweep with the same time: the 2D messages could not tell them apart (a duplicate,
+         * found by fuzz_assembly); a newer one: this message came out of order */
+        bool newer = false;
+        uint8_t s;
+        for (s = 0; s < c->cfg->n_slots; s++) {
+            const good_collector_slot_t *o = &c->slot[s];
+            if (o->open && o->has3d && o->t_us == t_us) {
+                c->cnt.drop_duplicate++;
+                return GOOD_ERR_RANGE;
+            }
+            newer = newer || (o->open && o->has3d && o->t_us > t_us);
         }
-    }
-    for (s = 0; s < c->cfg->n_slots; s++) {
-        if (c->slot[s].open && c->slot[s].has3d && c->slot[s].t_us > t_us) {
+        if (newer) {
             c->cnt.n_out_of_order++;
-            break;
         }
     }
     if (sl == NULL) {
@@ -535,15 +546,7 @@ static good_status_t pop_impl(good_collector_t *c, bool flush, int64_t now_us, g
     }
     if (oldest == NULL) {
         if (flush) { /* end of input: what no frame will claim is counted */
-            uint8_t cam, q;
-            for (cam = 0; cam < c->cfg->n_cameras; cam++) {
-                for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
-                    if (c->queue[cam][q].used) {
-                        c->queue[cam][q].used = false;
-                        c->cnt.drop_unmatched_2d++;
-                    }
-                }
-            }
+            drop_queued_2d(c);
             for (s = 0; s < c->cfg->n_slots; s++) {
                 if (c->slot[s].open) { /* points only */
                     c->slot[s].open = false;

@@ -68,6 +68,24 @@ void good_camera_matrix(const good_camera_t *cam, float M[12])
     }
 }
 
+bool good_fuse_stats_consistent(const good_fuse_stats_t *s)
+{
+    bool ok = false;
+    if (s != NULL) {
+        const uint32_t out3 = s->n_refined + s->n_matched_unrefined + s->n_refine_skipped + s->n_kept;
+        const bool in3 = (s->n_in_3d == ((s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity) +
+                                         (out3 + s->n_deleted + s->drop_3d_output)));
+        const bool in2 = (s->n_in_2d == ((s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity) +
+                                         (s->drop_2d_camera + s->drop_2d_outside) +
+                                         (s->n_matched_2d + s->n_unmatched_2d)));
+        const bool add = (s->n_unmatched_2d == ((s->n_added + s->add_off + s->add_ineligible + s->add_explained) +
+                                                (s->add_horizon + s->add_no_points + s->add_duplicate +
+                                                 s->add_capacity)));
+        ok = in3 && in2 && add && (s->n_out == (out3 + s->n_added));
+    }
+    return ok;
+}
+
 float good_score_normalise(const good_score_map_t *m, float raw)
 {
     float z;

@@ -113,7 +113,8 @@ typedef struct good_nlopt_arena {
     size_t rsv_base;    /* reset() returns `rsv_used` here (set by keep()) */
     /* counters of NLopt's allocator calls, which its renamed symbols send to this arena (never the heap) */
     size_t n_alloc;     /* blocks handed out since init (malloc, calloc, realloc that moved) */
-    size_t n_free;      /* free() calls with a non-NULL pointer since init (no-ops) */
+    size_t n_free;      /* NLopt's free() calls with a non-NULL pointer since init (no-ops: blocks go back
+                           with reset(); nothing here reaches the heap) */
     size_t n_fail;      /* requests answered with NULL since init */
     size_t n_reserve;   /* requests served from the message reserve since init */
 } good_nlopt_arena_t;

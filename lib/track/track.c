@@ -600,6 +600,17 @@ static bool object_valid(const good_object_t *o)
     return good_box3d_valid(&o->box) && isfinite(o->box.score);
 }
 
+bool good_track_stats_consistent(const good_track_stats_t *s, size_t n_out)
+{
+    bool ok = false;
+    if (s != NULL) {
+        const uint32_t emitted = s->n_out_confirmed + s->n_out_tentative + s->n_out_untracked;
+        ok = (s->n_in == ((s->drop_invalid + s->drop_class + s->drop_capacity + s->drop_output) + emitted)) &&
+             (n_out == ((size_t)emitted + s->n_out_coast));
+    }
+    return ok;
+}
+
 good_status_t good_track_step(good_track_state_t *st, int64_t t_us, const good_object_t *in, size_t n_in,
                               const good_pose3_t *T_fixed_lidar, good_object_t *out, size_t out_cap,
                               size_t *n_out, good_track_stats_t *stats)

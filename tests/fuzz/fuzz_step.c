@@ -59,15 +59,8 @@ static void check_stats(const good_fuse_stats_t *s, size_t n_out, size_t n3, con
 {
     FZ_CHECK(s->n_in_3d == n3);
     FZ_CHECK(s->n_in_2d == n2[0] + n2[1]);
-    FZ_CHECK(s->n_in_3d == s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity + s->n_refined +
-                               s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_deleted +
-                               s->drop_3d_output);
-    FZ_CHECK(s->n_in_2d == s->drop_2d_invalid + s->drop_2d_class + s->drop_2d_capacity + s->drop_2d_camera +
-                               s->drop_2d_outside + s->n_matched_2d + s->n_unmatched_2d);
-    FZ_CHECK(s->n_unmatched_2d == s->n_added + s->add_off + s->add_ineligible + s->add_explained +
-                                      s->add_horizon + s->add_no_points + s->add_duplicate + s->add_capacity);
     FZ_CHECK(s->n_out == n_out);
-    FZ_CHECK(n_out == (size_t)s->n_refined + s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_added);
+    FZ_CHECK(good_fuse_stats_consistent(s)); /* the identities of good_pipeline.h (tested in test_pipeline) */
 }
 
 static void check_objects(const good_object_t *o, size_t n, size_t n3, const size_t *n2, bool tracked)
@@ -195,9 +188,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
                                  &ts);
             FZ_CHECK(st == GOOD_OK || st == GOOD_NOTE_TRUNCATED);
             FZ_CHECK(ts.n_in == n_out);
-            FZ_CHECK(ts.n_in == ts.drop_invalid + ts.drop_class + ts.drop_capacity + ts.drop_output +
-                                    ts.n_out_confirmed + ts.n_out_tentative + ts.n_out_untracked);
-            FZ_CHECK(tn == (size_t)ts.n_out_confirmed + ts.n_out_tentative + ts.n_out_untracked + ts.n_out_coast);
+            FZ_CHECK(good_track_stats_consistent(&ts, tn)); /* good_track.h's identity (tested in test_track) */
             check_objects(g_tout, tn, n3, m2, true);
         }
     }
