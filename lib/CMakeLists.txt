@@ -19,7 +19,9 @@ if(GOOD_FUZZ)
   # the grid's per-cell loops: comparison tracing there cost 2/3 of fuzz_step's time and guides nothing
   target_compile_options(good_ground PRIVATE -fno-sanitize-coverage=trace-cmp)
 endif()
-good_stage(track SOURCES track/track.c)
+# the tracker's sources (tests/ builds them again with UNIT_TESTING)
+set(GOOD_TRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/track/track.c CACHE INTERNAL "")
+good_stage(track SOURCES ${GOOD_TRACK_SOURCES})
 # CAN output: the encoder (DBC layout, CRC, candump lines) is plain C99 and part of the bare-metal
 # build; the SocketCAN writer is Linux only (GOOD_WITH_SOCKETCAN)
 good_stage(can SOURCES io_can/can_encode.c)

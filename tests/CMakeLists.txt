@@ -45,7 +45,7 @@ good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "
 good_add_test(test_ground SOURCES test_ground.c LIBS good::ground LABELS "unit;nomalloc")
 good_add_test(test_add SOURCES test_add.c LIBS good::add good::pipeline LABELS "unit;nomalloc")
 # the tracker built with UNIT_TESTING (GOOD_ASSERT is mock_assert), its private header visible
-add_library(good_track_ut STATIC ${PROJECT_SOURCE_DIR}/lib/track/track.c)
+add_library(good_track_ut STATIC ${GOOD_TRACK_SOURCES})
 target_include_directories(good_track_ut PUBLIC ${PROJECT_SOURCE_DIR}/lib/track PRIVATE ${PROJECT_SOURCE_DIR}/lib/core)
 target_compile_definitions(good_track_ut PRIVATE UNIT_TESTING)
 target_link_libraries(good_track_ut PUBLIC good_core_ut)
