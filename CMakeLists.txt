@@ -69,7 +69,8 @@ endfunction()
 
 add_subdirectory(lib)
 
-if(GOOD_BUILD_TOOLS)
+if(GOOD_BUILD_TOOLS OR GOOD_BUILD_TESTS)
+  # (tools/common is built for the tests too: the heap guard, the KITTI adapters)
   add_subdirectory(tools)
 endif()
 if(GOOD_BUILD_EXAMPLES)

@@ -7,7 +7,7 @@ include_guard(GLOBAL)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt 2.6 REQUIRED)
 # The static NLopt whose allocator symbols are renamed into the refine arena
-# (tools/build-nlopt.sh): good::nlopt_arena_lib.
+# (tools/scripts/build-nlopt.sh): good::nlopt_arena_lib.
 include(GoodNLopt)
 
 # libccd 2.1 exports a plain `ccd` target; Debian builds it with CCD_DOUBLE.

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # good::nlopt_arena_lib: the static NLopt 2.7.1 whose malloc / calloc / realloc /
-# free are renamed to good_nlopt_* (tools/build-nlopt.sh makes it), so that its
+# free are renamed to good_nlopt_* (tools/scripts/build-nlopt.sh makes it), so that its
 # heap calls land in the caller's fixed arena (lib/refine/nlopt_arena.c, which
 # defines good_nlopt_*: whatever links this target must also link that file).
 # Use it instead of NLopt::nlopt (Debian's shared libnlopt), never together.
@@ -29,8 +29,8 @@ set(GOOD_NLOPT_PREFIX "${PROJECT_SOURCE_DIR}/build/nlopt-${GOOD_NLOPT_TARGET}")
 set(GOOD_NLOPT_LIBRARY "${GOOD_NLOPT_PREFIX}/lib/libnlopt_good.a")
 if(NOT EXISTS "${GOOD_NLOPT_LIBRARY}" OR NOT EXISTS "${GOOD_NLOPT_PREFIX}/include/nlopt.h")
   message(FATAL_ERROR "GoodNLopt: ${GOOD_NLOPT_LIBRARY} (or its nlopt.h) is missing: run\n"
-                      "  bash ${PROJECT_SOURCE_DIR}/tools/build-nlopt.sh ${GOOD_NLOPT_TARGET}\n"
-                      "(tools/install-deps.sh runs it for every target)")
+                      "  bash ${PROJECT_SOURCE_DIR}/tools/scripts/build-nlopt.sh ${GOOD_NLOPT_TARGET}\n"
+                      "(tools/scripts/install-deps.sh runs it for every target)")
 endif()
 
 if(NOT TARGET good::nlopt_arena_lib)

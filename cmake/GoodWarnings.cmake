@@ -15,7 +15,7 @@ function(good_target_warnings tgt)
 endfunction()
 
 # good_target_stack_usage(tgt): per-function stack sizes and call graphs
-# (.su / .ci next to the objects), read by tools/stack_report.py.
+# (.su / .ci next to the objects), read by tools/verify/stack_report.py.
 function(good_target_stack_usage tgt)
   if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${tgt} PRIVATE -fstack-usage -fcallgraph-info=su)

@@ -12,7 +12,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 if [ -z "${GOOD_BUILD_DIR:-}" ]; then
-  bash tools/install-deps.sh
+  bash tools/scripts/install-deps.sh
   cmake --preset host-release >/dev/null
   cmake --build --preset host-release -j "$(nproc)"
 fi
@@ -35,7 +35,7 @@ data, out = sys.argv[1], sys.argv[2]
 res = {}
 for r in ("baseline", "fused"):
     j = os.path.join(out, r + ".json")
-    subprocess.run([".venv/bin/python", "tools/kitti_eval.py", "--root", data, "--results", os.path.join(out, r),
+    subprocess.run([".venv/bin/python", "tools/eval/kitti_eval.py", "--root", data, "--results", os.path.join(out, r),
                     "--seqs", "0001", "--classes", "Car,Pedestrian", "--json", j], capture_output=True, check=True)
     res[r] = json.load(open(j))["pooled"]
 f = lambda v: "-" if v is None else f"{v:.2f}"
@@ -47,5 +47,5 @@ for c in ("Car", "Pedestrian"):
              for m, d in (("3d", "easy"), ("3d", "moderate"), ("3d", "hard"), ("bev", "moderate"))]
     print(f"| {c} | " + " | ".join(cells) + " |")
 PY
-.venv/bin/python tools/plot_kitti.py --root "$data" --seq 0001 --frame 10 --fused "$out/fused/0001.txt" \
+.venv/bin/python tools/eval/plot_kitti.py --root "$data" --seq 0001 --frame 10 --fused "$out/fused/0001.txt" \
   --objects "$out/fused/0001.obj" --baseline "$out/baseline/0001.txt" --min-score 0.5 --out "$out/0001_000010.png"

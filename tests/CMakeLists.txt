@@ -2,10 +2,10 @@
 # One executable per stage; ctest runs them (under qemu when cross-compiling:
 # only add_test(NAME ... COMMAND ...) picks up CMAKE_CROSSCOMPILING_EMULATOR).
 
-add_library(good_test_support STATIC support/heap_guard.c support/heap_guard_new.cpp)
-target_include_directories(good_test_support PUBLIC support)
-target_link_libraries(good_test_support PUBLIC good::cmocka)
-good_target_cxx_island(good_test_support)
+# cmocka, the shared helpers (support/good_test.h) and the heap guard (tools/common)
+add_library(good_test_support INTERFACE)
+target_include_directories(good_test_support INTERFACE support)
+target_link_libraries(good_test_support INTERFACE good_heap_guard good::cmocka)
 
 # The core built with UNIT_TESTING: GOOD_ASSERT is cmocka's mock_assert.
 add_library(good_core_ut STATIC ${GOOD_CORE_SOURCES})
@@ -77,17 +77,17 @@ set_tests_properties(test_track_kitti PROPERTIES SKIP_RETURN_CODE 77 LABELS "int
 add_test(NAME example_quickstart COMMAND good-quickstart)
 set_tests_properties(example_quickstart PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "matched 1, deleted 1")
 
-# Host-only checks that run Python (the project's venv, made by tools/install-deps.sh).
+# Host-only checks that run Python (the project's venv, made by tools/scripts/install-deps.sh).
 if(NOT CMAKE_CROSSCOMPILING)
   set(GOOD_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with the tools' requirements")
   if(NOT EXISTS "${GOOD_PYTHON}")
-    message(FATAL_ERROR "${GOOD_PYTHON} not found: run tools/install-deps.sh first")
+    message(FATAL_ERROR "${GOOD_PYTHON} not found: run tools/scripts/install-deps.sh first")
   endif()
   # 10^6 random pairs and the edge-case table against Shapely (skipped in
   # sanitizer builds, where it would only be slower).
   if(NOT GOOD_SANITIZE)
     add_test(NAME iou_vs_shapely
-             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_iou_shapely.py
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/verify/check_iou_shapely.py
                      $<TARGET_FILE:good-iou> --pairs 1000000)
     set_tests_properties(iou_vs_shapely PROPERTIES LABELS integration TIMEOUT 600)
   endif()
@@ -95,7 +95,7 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.py
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/examples/quickstart.c)
   set_tests_properties(readme_quickstart PROPERTIES LABELS unit)
-  add_test(NAME kitti_eval_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tools/test_kitti_eval.py)
+  add_test(NAME kitti_eval_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/test_kitti_eval.py)
   set_tests_properties(kitti_eval_pytest PROPERTIES LABELS integration)
   if(NOT GOOD_SANITIZE)
     add_test(NAME kitti_fusion_vs_baseline
@@ -106,7 +106,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   if(NOT GOOD_SANITIZE)
     # the tracker on real data: ids, HOTA against the AB3DMOT-equivalent (TrackEval), AP not below no-tracker
     add_test(NAME kitti_track_vs_ab3dmot
-             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kitti_track_eval.py --check
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval/kitti_track_eval.py --check
                      --good-kitti $<TARGET_FILE:good-kitti> --data ${GOOD_SHARED_DATA})
     set_tests_properties(kitti_track_vs_ab3dmot PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
   endif()
@@ -120,13 +120,13 @@ if(NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(install_consumer PROPERTIES LABELS integration PASS_REGULAR_EXPRESSION "matched 1, deleted 1")
   endif()
   add_test(NAME ground_vs_gt
-           COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval_ground.py $<TARGET_FILE:good-ground>
+           COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval/eval_ground.py $<TARGET_FILE:good-ground>
                    --data ${GOOD_SHARED_DATA} --check)
   set_tests_properties(ground_vs_gt PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
   if(TARGET good-kitti)
     # the add stage on the frames with LiDAR: recall up, AP not down, depth error of the hits
     add_test(NAME add_vs_gt
-             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval_add.py $<TARGET_FILE:good-kitti>
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval/eval_add.py $<TARGET_FILE:good-kitti>
                      --data ${GOOD_SHARED_DATA} --check)
     set_tests_properties(add_vs_gt PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
   endif()
@@ -138,7 +138,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     # worst-case stack of every public entry point; fails on recursion or
     # an unbounded frame, or above the budget
     add_test(NAME stack_report
-             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/stack_report.py ${PROJECT_BINARY_DIR}
+             COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/verify/stack_report.py ${PROJECT_BINARY_DIR}
                      --max-bytes 4096)
     set_tests_properties(stack_report PROPERTIES LABELS unit)
   endif()

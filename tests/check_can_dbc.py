@@ -24,7 +24,7 @@ from collections import defaultdict
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "tools", "common"))
 import shared_data  # noqa: E402
 
 import can  # noqa: E402  python-can

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """Real-data regression check: good-kitti over every development sequence, baseline and
-defaults, evaluated with tools/kitti_eval.py; fails when the fusion falls below the baseline
+defaults, evaluated with tools/eval/kitti_eval.py; fails when the fusion falls below the baseline
 (3D and BEV AP R40, every class and difficulty) or misses the PointRCNN targets (Car moderate
 3D AP +1.0, Pedestrian +5.0), or when the per-sequence counters do not account for every input.
 
@@ -15,7 +15,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "tools", "common"))
 import shared_data  # noqa: E402
 
 
@@ -51,7 +51,7 @@ def main():
                     print(f"FAIL {name} {s}: 3D {lhs} != {rhs} or 2D {lhs2} != {rhs2} or unmatched 2D {lhs3} != {rhs3}")
                     bad += 1
             js = os.path.join(tmp, name + ".json")
-            subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "kitti_eval.py"), "--root", root,
+            subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "eval", "kitti_eval.py"), "--root", root,
                             "--results", d, "--json", js], check=True, stdout=subprocess.DEVNULL)
             res[name] = json.load(open(js))["pooled"]
     for cls in ("Car", "Pedestrian", "Cyclist"):

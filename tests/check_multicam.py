@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""Six cameras on the real nuScenes rig: tools/nuscenes_scene.py writes the keyframe's cameras
+"""Six cameras on the real nuScenes rig: tools/eval/nuscenes_scene.py writes the keyframe's cameras
 and ground truth, good-multicam runs 100 noisy trials through good_fuser_step (it fails by itself if
 an object or a 2D box is used twice); this check also wants at least 70 % of the 3D boxes matched to
 the right 2D box and at most 30 of the 300 false 3D boxes matched (150 without the gate).
@@ -15,7 +15,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "tools", "common"))
 import shared_data  # noqa: E402
 
 
@@ -27,7 +27,7 @@ def main():
         return rc
     with tempfile.TemporaryDirectory() as tmp:
         scene = os.path.join(tmp, "scene.txt")
-        subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "nuscenes_scene.py"), info, scene],
+        subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "eval", "nuscenes_scene.py"), info, scene],
                        check=True)
         out = subprocess.run([exe, scene, "--trials", "100"], capture_output=True, text=True, check=True).stdout
     print(out)

@@ -2,7 +2,7 @@
 # Shared body of the Linux cross toolchains: the including file sets
 # GOOD_TRIPLE, GOOD_PROCESSOR, GOOD_QEMU and GOOD_DEB_ARCH. Debian's cross gcc;
 # target libraries from Debian multiarch and, for LCM (not multi-arch), from
-# the private sysroot that tools/install-deps.sh unpacks; ctest runs the tests
+# the private sysroot that tools/scripts/install-deps.sh unpacks; ctest runs the tests
 # through qemu-user.
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR ${GOOD_PROCESSOR})

@@ -4,7 +4,7 @@
 /*
  * A fixed, caller-owned arena that serves NLopt's heap calls.
  *
- * The project links libnlopt_good.a (tools/build-nlopt.sh): Debian's NLopt
+ * The project links libnlopt_good.a (tools/scripts/build-nlopt.sh): Debian's NLopt
  * 2.7.1 built static, whose objects have malloc / calloc / realloc / free
  * renamed to good_nlopt_malloc / _calloc / _realloc / _free. Only NLopt's
  * own references are renamed, so nothing else in the process is affected

@@ -16,11 +16,11 @@ build="$(cd "$1" && pwd)"; node="$2"; py="$3"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root_dir="$(cd "$here/../.." && pwd)"
 if ! command -v qemu-system-x86_64 >/dev/null; then
-  echo "SKIPPED: qemu-system-x86_64 not found (apt-get install qemu-system-x86; tools/install-deps.sh does)"
+  echo "SKIPPED: qemu-system-x86_64 not found (apt-get install qemu-system-x86; tools/scripts/install-deps.sh does)"
   exit 77
 fi
 for t in busybox candump; do
-  command -v "$t" >/dev/null || { echo "FAIL: $t not found (tools/install-deps.sh installs busybox-static, can-utils)"; exit 1; }
+  command -v "$t" >/dev/null || { echo "FAIL: $t not found (tools/scripts/install-deps.sh installs busybox-static, can-utils)"; exit 1; }
 done
 # the kernel package and the unpacked kernel are shared by every build folder (build/can-vm); the
 # initramfs (which holds this build's sender) lives in BUILD_DIR/can-vm

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # libFuzzer harnesses (the `fuzz` preset: clang, ASan + UBSan, GOOD_FUZZ=ON).
 # ctest replays every seed and regression input, then fuzzes each harness
-# briefly (tools/fuzz.py); long runs: tools/fuzz.py --time / --runs (docs/RELIABILITY.md).
+# briefly (tools/verify/fuzz.py); long runs: tools/verify/fuzz.py --time / --runs (docs/RELIABILITY.md).
 set(GOOD_FUZZ_HARNESSES fuzz_lcm fuzz_assembly fuzz_step)
 foreach(h ${GOOD_FUZZ_HARNESSES})
   add_executable(${h} ${h}.c)
@@ -18,7 +18,7 @@ target_link_libraries(fuzz-seeds PRIVATE good_pipeline good_io_lcm good_lcm_type
 target_include_directories(fuzz-seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(_fuzz_py ${PROJECT_SOURCE_DIR}/tools/fuzz.py)
+set(_fuzz_py ${PROJECT_SOURCE_DIR}/tools/verify/fuzz.py)
 # every committed seed and regression input, once (a finding fixed stays fixed)
 add_test(NAME fuzz_replay COMMAND ${Python3_EXECUTABLE} ${_fuzz_py} --bin $<TARGET_FILE_DIR:fuzz_step>
          --replay-only)
@@ -30,7 +30,7 @@ add_test(NAME fuzz_brief COMMAND ${Python3_EXECUTABLE} ${_fuzz_py} --bin $<TARGE
          --runs 30000 --seed 1 --work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(fuzz_replay fuzz_seeds_current fuzz_brief PROPERTIES LABELS fuzz)
 
-# cppcheck (+ its MISRA C:2012 addon against tools/misra_baseline.txt) and clang-tidy over the library
+# cppcheck (+ its MISRA C:2012 addon against tools/scripts/misra_baseline.txt) and clang-tidy over the library
 # (docs/STATIC_ANALYSIS.md): this build has clang's compile_commands.json
-add_test(NAME static_analysis COMMAND bash ${PROJECT_SOURCE_DIR}/tools/static_analysis.sh ${PROJECT_BINARY_DIR})
+add_test(NAME static_analysis COMMAND bash ${PROJECT_SOURCE_DIR}/tools/scripts/static_analysis.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(static_analysis PROPERTIES LABELS static TIMEOUT 600)

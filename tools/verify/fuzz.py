@@ -3,10 +3,10 @@
 """Runs the libFuzzer harnesses (the `fuzz` preset) and prints one table:
 executions, exec/s, coverage (edges, features), corpus size and findings.
 
-  tools/fuzz.py --bin build/fuzz/tests/fuzz --time 600          # each harness 10 minutes
-  tools/fuzz.py --bin build/fuzz/tests/fuzz --runs 10000000     # each harness 10^7 executions
-  tools/fuzz.py --bin build/fuzz/tests/fuzz --replay-only       # every seed and regression input once
-  tools/fuzz.py --bin build/fuzz/tests/fuzz --check-seeds LOG   # committed seeds == fuzz-seeds LOG
+  tools/verify/fuzz.py --bin build/fuzz/tests/fuzz --time 600          # each harness 10 minutes
+  tools/verify/fuzz.py --bin build/fuzz/tests/fuzz --runs 10000000     # each harness 10^7 executions
+  tools/verify/fuzz.py --bin build/fuzz/tests/fuzz --replay-only       # every seed and regression input once
+  tools/verify/fuzz.py --bin build/fuzz/tests/fuzz --check-seeds LOG   # committed seeds == fuzz-seeds LOG
 
 Each harness reads tests/fuzz/corpus/<h> (seeds from the bundled KITTI log,
 read-only) and tests/fuzz/regressions/<h> (inputs of past findings); new
@@ -25,7 +25,7 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
+ROOT = os.path.dirname(os.path.dirname(HERE))
 HARNESSES = ["fuzz_lcm", "fuzz_assembly", "fuzz_step"]
 FINDING = re.compile(r"^(crash|leak|timeout|oom|slow-unit)-")
 

@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import iou_pairs  # noqa: E402
 
 
@@ -62,7 +62,7 @@ def main():
     ap.add_argument("good_iou")
     ap.add_argument("--pairs", type=int, default=1_000_000)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--table", default=os.path.join(os.path.dirname(__file__), "..", "tests", "data",
+    ap.add_argument("--table", default=os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data",
                                                     "iou_edge_cases.txt"))
     args = ap.parse_args()
 

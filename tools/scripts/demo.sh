@@ -5,14 +5,14 @@
 # seeded random box pairs: this kernel vs Boost.Geometry vs Shapely) and, when
 # ../shared/data is beside the clone, the fusion on KITTI tracking sequence 0001
 # (baseline vs fused AP table, and a PNG of frame 10 in build/demo/).
-# Extra arguments go to tools/bench_iou.py (e.g. --pairs 100000).
+# Extra arguments go to tools/bench/bench_iou.py (e.g. --pairs 100000).
 set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
-bash tools/install-deps.sh
+bash tools/scripts/install-deps.sh
 cmake --preset host-release >/dev/null
 cmake --build --preset host-release -j "$(nproc)"
-.venv/bin/python tools/bench_iou.py build/host-release/tools/good-bench-iou "$@"
+.venv/bin/python tools/bench/bench_iou.py build/host-release/tools/good-bench-iou "$@"
 
 data="$here/../shared/data/kitti_tracking"
 if [ ! -d "$data" ]; then
@@ -29,7 +29,7 @@ $k --root "$data" --seq 0001 --det3d pointrcnn --det2d rrc --out "$out/fused/000
    --objects "$out/fused/0001.obj" --stats "$out/fused/0001.stats"
 for r in baseline fused; do
   echo "--- $r"
-  .venv/bin/python tools/kitti_eval.py --root "$data" --results "$out/$r" --seqs 0001 | grep -E "^\| (class|Car|Pedestrian) \| "
+  .venv/bin/python tools/eval/kitti_eval.py --root "$data" --results "$out/$r" --seqs 0001 | grep -E "^\| (class|Car|Pedestrian) \| "
 done
-.venv/bin/python tools/plot_kitti.py --root "$data" --seq 0001 --frame 10 --fused "$out/fused/0001.txt" \
+.venv/bin/python tools/eval/plot_kitti.py --root "$data" --seq 0001 --frame 10 --fused "$out/fused/0001.txt" \
   --objects "$out/fused/0001.obj" --baseline "$out/baseline/0001.txt" --min-score 0.5 --out "$out/0001_000010.png"

@@ -24,7 +24,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import iou_pairs  # noqa: E402
 
 

@@ -10,7 +10,7 @@ KITTI *tracking* labels (label_02) for result files in the KITTI tracking result
 Result files: DIR/SEQ.txt, one line per box, space separated, 18 columns
     frame track_id type truncated occluded alpha x1 y1 x2 y2 h w l x y z rotation_y score
 (rectified camera-0 coordinates, x,y,z = bottom centre, y down). The protocol and its choices are
-described in docs/evaluator.md; the tests are tools/test_kitti_eval.py.
+described in docs/evaluator.md; the tests are tests/test_kitti_eval.py.
 """
 import argparse
 import json

@@ -8,7 +8,7 @@
  *    clutter), Hungarian and greedy: microseconds per frame in the steady state.
  * 2. With --dets: the detections of a KITTI result file (e.g. good-kitti --no-track output for the
  *    sequence) tracked frame by frame, repeated --reps times; optional --class keeps one class.
- * 3. With --ref-cmd: runs the reference (tools/ab3dmot_ref.py ... --time) in the same run, reads its
+ * 3. With --ref-cmd: runs the reference (tools/eval/ab3dmot_ref.py ... --time) in the same run, reads its
  *    "track_ms_per_frame X" line and prints the ratio.
  */
 #define _POSIX_C_SOURCE 200809L

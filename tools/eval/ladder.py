@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """The ablation ladder: good-kitti over every development sequence for each
-rung (stage switches), evaluated with tools/kitti_eval.py, as Markdown tables.
+rung (stage switches), evaluated with tools/eval/kitti_eval.py, as Markdown tables.
 
     ladder.py --good-kitti build/host-release/tools/good-kitti --root ../shared/data/kitti_tracking
               [--det3d pointrcnn,pointgnn] [--rungs baseline,kod,refine,...] [--out docs/ladder.md]

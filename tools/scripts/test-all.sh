@@ -11,9 +11,9 @@
 #                 fuzz run of each, and the static analysis (cppcheck, MISRA baseline, clang-tidy)
 # Ends with one line "total: N passed, N failed" (every configuration's tests).
 set -uo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
-bash tools/install-deps.sh || exit 1
+bash tools/scripts/install-deps.sh || exit 1
 
 jobs="$(nproc)"
 total_pass=0

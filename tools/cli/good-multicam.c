@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * good-multicam: the several-camera path on a real rig (the nuScenes keyframe
- * written by tools/nuscenes_scene.py) with synthetic detections.
+ * written by tools/eval/nuscenes_scene.py) with synthetic detections.
  *
  *   good-multicam SCENE.txt [--trials N] [--seed S] [--gate-rel R] [--gate-iou I] [--matching one-sided]
  *

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 """Worst-case time and instruction count per frame over every development frame (docs/PERFORMANCE.md).
 
-  tools/worst_case.py --bin build/host-release --root ../shared/data/kitti_tracking
+  tools/verify/worst_case.py --bin build/host-release --root ../shared/data/kitti_tracking
                       [--aarch64 build/aarch64] [--top 10] [--passes 5]
 
 1. host, native: good-soak --worst (fuser + tracker of every frame, the minimum over the passes: the
@@ -11,7 +11,7 @@
    of the fuser + tracker calls of every frame, exact and repeatable;
 3. aarch64 (optional): the cross-built good-soak --worst under qemu-user (emulated time: an order
    comparison between frames, not the time on an ARM board), and --callgrind under qemu-user with
-   the plugin tools/qemu_insn.c (compiled here with cc): the guest (aarch64) instructions per frame.
+   the plugin tools/verify/qemu_insn.c (compiled here with cc): the guest (aarch64) instructions per frame.
 Each part prints its worst frames, with the frames with and without a LiDAR scan apart (KITTI has
 scans for 0001 frames 0-30 only here)."""
 import argparse
@@ -127,7 +127,7 @@ def main():
                  ["--passes", "1", "--every", "1000", "--callgrind"])
             counts = [int(x) for x in open(txt).read().split()]
             dt = time.time() - t0
-        print(f"aarch64 instructions (qemu plugin tools/qemu_insn.c), {len(counts)} frames, mean "
+        print(f"aarch64 instructions (qemu plugin tools/verify/qemu_insn.c), {len(counts)} frames, mean "
               f"{sum(counts) / max(len(counts), 1):,.0f} per frame ({dt:.0f} s):\n")
         if len(counts) != len(order):
             print(f"(frame order unknown: {len(order)} frames under callgrind)")

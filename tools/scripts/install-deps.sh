@@ -10,7 +10,7 @@
 #           build/sysroot-lcm-{arm64,armhf} (liblcm-dev is not multi-arch)
 #   python: a venv in .venv with the PyPI tools (shapely, numpy)
 set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
 log() { printf '[install-deps] %s\n' "$*"; }
 
@@ -107,5 +107,5 @@ if ! "$venv/bin/python" -c "import shapely, numpy, matplotlib, pytest, cantools,
   log "pip install -r tools/requirements.txt"
   quiet "$venv/bin/pip" install -r "$here/tools/requirements.txt"
 fi
-bash "$here/tools/build-nlopt.sh" all
+bash "$here/tools/scripts/build-nlopt.sh" all
 log "ok"

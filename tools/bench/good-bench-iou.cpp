@@ -6,7 +6,7 @@
 // polygons from the box parameters inside the loop, as the kernel does, and
 // once on pre-built polygons). PAIRS.f64 holds n x 10 doubles
 // (cx cy l w yaw, twice). Writes each method's IoUs to OUTDIR/<method>.f64 so
-// the caller (tools/bench_iou.py) can compare accuracy, and prints one JSON
+// the caller (tools/bench/bench_iou.py) can compare accuracy, and prints one JSON
 // object with ns per pair (best of REPEATS runs). Not a test: figures only.
 #include <chrono>
 #include <cmath>

@@ -6,7 +6,7 @@
 # the caller's fixed arena (lib/refine/nlopt_arena.c) and nothing else in the
 # process is affected (no link-wide --wrap=malloc).
 #
-#   tools/build-nlopt.sh [host|aarch64|armhf|all]      (default: all)
+#   tools/scripts/build-nlopt.sh [host|aarch64|armhf|all]      (default: all)
 #
 # Output per target, under build/nlopt-<target>/:
 #   include/nlopt.h  lib/libnlopt.a (stock)  lib/libnlopt_good.a (renamed)
@@ -15,8 +15,8 @@
 # a second run only re-checks libnlopt_good.a with the target's nm.
 # Output is quiet: logs go to files and are shown only when a step fails.
 set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-self="$here/tools/$(basename "${BASH_SOURCE[0]}")"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+self="$here/tools/scripts/$(basename "${BASH_SOURCE[0]}")"
 log() { printf '[build-nlopt] %s\n' "$*"; }
 die() { log "FAILED: $*"; exit 1; }
 

@@ -4,9 +4,9 @@
 # development sequences, and the share of its time in read / decode / fusion /
 # track / encode+write. Logs without points (every dev sequence), then
 # sequence 0001 frames 0-30 with the full scans (about 117k points each).
-#   tools/bench_replay.sh [BUILD_DIR (default build/host-release)] [extra good-replay flags]
+#   tools/bench/bench_replay.sh [BUILD_DIR (default build/host-release)] [extra good-replay flags]
 set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 bin="${1:-$here/build/host-release}"; shift || true
 extra=("$@")
 root="$here/../shared/data/kitti_tracking"

@@ -4,7 +4,7 @@
  * replayed N times in one process (issue 8: reliability under load).
  *
  *   good-soak --root DIR [--seqs A,B,...] [--passes N] [--every K] [--rss-tol-kb KB] [--no-scans]
- *             [the shared stage switches and extensions of good-kitti: tools/fuse_cli.c]
+ *             [the shared stage switches and extensions of good-kitti: tools/common/fuse_cli.c]
  *
  * Loads each sequence once (kitti_seq_load, PointRCNN + RRC; the LiDAR scans of
  * training/velodyne/SEQ/ where they exist, unless --no-scans), then per pass and
@@ -25,9 +25,9 @@
  * minimum over the passes (the frame's own cost, without the machine's noise) and the maximum,
  * and the K frames with the largest minimum, with what is in them. --callgrind: under valgrind
  * --tool=callgrind --collect-atstart=no, only the fuser + tracker calls are collected and a dump
- * is written after each frame, labelled "SEQ FRAME" (tools/worst_case.py reads the dumps: the
+ * is written after each frame, labelled "SEQ FRAME" (tools/verify/worst_case.py reads the dumps: the
  * instructions of every frame); without valgrind the requests do nothing. --callgrind also calls
- * good_soak_mark_begin / _end around each frame, for the qemu plugin tools/qemu_insn.c (the
+ * good_soak_mark_begin / _end around each frame, for the qemu plugin tools/verify/qemu_insn.c (the
  * instructions of each frame of a cross build under qemu-user).
  * --fault heap|drift|leak injects one fault in pass 2 (first sequence, frame 0), to show that
  * each check fires: a malloc + free inside the guarded calls; the frame's input 3D boxes moved by
@@ -72,7 +72,7 @@ typedef struct worst_row {
     double t;
 } worst_row_t;
 
-/* --callgrind: frame markers for tools/qemu_insn.c (a qemu plugin finds them by symbol); kept out of line */
+/* --callgrind: frame markers for tools/verify/qemu_insn.c (a qemu plugin finds them by symbol); kept out of line */
 void good_soak_mark_begin(void);
 void good_soak_mark_end(void);
 static volatile int g_mark;

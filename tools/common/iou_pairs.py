@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Random box pairs and the Shapely (GEOS) reference IoU for them.
 
-Shared by tools/check_iou_shapely.py (verification) and tools/bench_iou.py
+Shared by tools/verify/check_iou_shapely.py (verification) and tools/bench/bench_iou.py
 (benchmark), so both see the same distribution: car and pedestrian sizes,
 random yaw, centres within +-300 m, the second box within a few metres of the
 first so that about half of the pairs overlap.

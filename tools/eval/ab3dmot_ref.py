@@ -44,7 +44,7 @@ def wrap(a):
 
 
 class Calib:
-    """KITTI calibration as tools/kitti_io.c reads it: P2, T_cam_lidar = R0_rect * Tr_velo_to_cam."""
+    """KITTI calibration as tools/common/kitti_io.c reads it: P2, T_cam_lidar = R0_rect * Tr_velo_to_cam."""
 
     def __init__(self, path):
         kv = {}
@@ -61,7 +61,7 @@ class Calib:
         self.T_lidar_cam = np.linalg.inv(self.T_cam_lidar)
         self.M = self.P2 @ self.T_cam_lidar  # pixels from the LiDAR frame
 
-    # the conversions of kitti_cam_to_lidar / kitti_lidar_to_cam (tools/kitti_io.c)
+    # the conversions of kitti_cam_to_lidar / kitti_lidar_to_cam (tools/common/kitti_io.c)
     def cam_to_box(self, x, y, z, h, w, l, ry):
         p = self.T_lidar_cam @ np.array([x, y - 0.5 * h, z, 1.0])
         d = self.T_lidar_cam[:3, :3] @ np.array([math.cos(ry), 0.0, -math.sin(ry)])

@@ -6,7 +6,7 @@
         --tracker ab3dmot=/tmp/trk/ab3dmot [--seqs 0001,...] [--out table.md] [--json out.json]
 
     # the CI check (ctest kitti_track_vs_ab3dmot): good-kitti with and without the tracker, the
-    # AB3DMOT-equivalent (tools/ab3dmot_ref.py) on the no-tracker output, then TrackEval and kitti_eval
+    # AB3DMOT-equivalent (tools/eval/ab3dmot_ref.py) on the no-tracker output, then TrackEval and kitti_eval
     kitti_track_eval.py --check --good-kitti build/.../good-kitti --data ../shared/data [--seqs ...]
 
 Each tracker folder holds SEQ.txt in the KITTI tracking result format (18 columns); TrackEval's
@@ -128,7 +128,7 @@ def check(a):
     Pedestrian HOTA >= too; detection AP (3D and BEV, every class and difficulty) with the tracker >= without."""
     import subprocess
     here = os.path.dirname(os.path.abspath(__file__))
-    sys.path.insert(0, os.path.join(os.path.dirname(here), "tests"))
+    sys.path.insert(0, os.path.join(os.path.dirname(here), "common"))
     from shared_data import missing  # noqa: E402
     root = os.path.join(a.data, "kitti_tracking")
     rc = missing(root)

@@ -4,21 +4,23 @@
 #   1. cppcheck (warning, style, performance, portability) over every lib/ source: no finding allowed
 #      (the few false positives carry an inline suppression with the reason);
 #   2. cppcheck's MISRA C:2012 addon over the C99 core: per rule, at most the count of
-#      tools/misra_baseline.txt (each rule there is a documented deviation);
+#      tools/scripts/misra_baseline.txt (each rule there is a documented deviation);
 #   3. clang-tidy (.clang-tidy) over every lib/ source with BUILD's compile_commands.json: no finding.
-# usage: tools/static_analysis.sh BUILD_DIR [--update]   (--update rewrites the MISRA baseline's counts)
+# usage: tools/scripts/static_analysis.sh BUILD_DIR [--update]   (--update rewrites the MISRA baseline's counts)
 set -uo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
-build="${1:?usage: tools/static_analysis.sh BUILD_DIR [--update]}"
+build="${1:?usage: tools/scripts/static_analysis.sh BUILD_DIR [--update]}"
 update="${2:-}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 fail=0
 
-core=(lib/core/box.c lib/core/polygon.c lib/core/status.c lib/match/match.c lib/ground/ground.c lib/add/add.c
-      lib/pipeline/pipeline.c lib/track/track.c lib/io_can/can_encode.c lib/refine/nlopt_arena.c)
-all=("${core[@]}" lib/refine/refine.c lib/io_lcm/collector.c lib/io_lcm/io_lcm.c lib/io_can/can_socket.c)
+# every C source of lib/; the C99 core is all of it but the parts bound to a dependency's API
+# (refine.c: NLopt; io_lcm: LCM; can_socket.c: Linux sockets)
+mapfile -t all < <(find lib -name '*.c' | LC_ALL=C sort)
+mapfile -t core < <(printf '%s\n' "${all[@]}" | grep -v -e '^lib/refine/refine\.c$' -e '^lib/io_lcm/' \
+  -e '^lib/io_can/can_socket\.c$')
 inc=(-I include -I lib/core -I lib -I "$build/lib/io_lcm/lcmgen" -I "$build/lib/io_can")
 tmpl='{file}:{line}:{severity}:{id}:{message}'
 
@@ -35,14 +37,14 @@ cppcheck --std=c99 --addon=misra --inline-suppr -q "${inc[@]}" --template="$tmpl
 grep -o 'misra-c2012-[0-9.]*' "$out/misra.txt" | sed 's/misra-c2012-//' | sort | uniq -c |
   awk '{print $2, $1}' | sort -V >"$out/misra_counts.txt"
 if [ "$update" = "--update" ]; then
-  { grep '^#' tools/misra_baseline.txt; cat "$out/misra_counts.txt"; } >"$out/new_baseline.txt"
-  cp "$out/new_baseline.txt" tools/misra_baseline.txt
-  echo "tools/misra_baseline.txt updated"
+  { grep '^#' tools/scripts/misra_baseline.txt; cat "$out/misra_counts.txt"; } >"$out/new_baseline.txt"
+  cp "$out/new_baseline.txt" tools/scripts/misra_baseline.txt
+  echo "tools/scripts/misra_baseline.txt updated"
 fi
 total=0
 printf '  %-6s %6s %8s  %s\n' rule found baseline status
 while read -r rule cnt; do
-  base=$(awk -v r="$rule" '($1 "") == (r "") {print $2}' tools/misra_baseline.txt)
+  base=$(awk -v r="$rule" '($1 "") == (r "") {print $2}' tools/scripts/misra_baseline.txt)
   st=ok
   if [ -z "$base" ]; then st="NEW RULE"; fail=1; base=0
   elif [ "$cnt" -gt "$base" ]; then st="ABOVE BASELINE"; fail=1

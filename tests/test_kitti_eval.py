@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""Tests of tools/kitti_eval.py:  .venv/bin/python -m pytest -q tools/test_kitti_eval.py  (from /work/main)
+"""Tests of tools/eval/kitti_eval.py:  .venv/bin/python -m pytest -q tests/test_kitti_eval.py  (from /work/main)
 
 Known answers built by hand, the protocol rules one by one, an independent literal per-threshold
 implementation of the official eval_class (slow, here only) compared with the fast evaluator on random
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "eval"))
 import kitti_eval as ke  # noqa: E402
 
 ROOT = os.environ.get("KITTI_TRACKING_ROOT")          # default: ../shared/data beside the repository

@@ -4,8 +4,8 @@
  *
  *   good-replay IN.lcmlog OUT.lcmlog [stage switches, as good-kitti] [--det3d NAME]
  *               [--realtime] [--progress] [--timings] [--cameras N] [--window-us W] [--timeout-us T]
- *               [--can-log FILE] [--can IFACE] [--can-fd] (CAN output of the objects, tools/can_out.h)
- *               [--fault SPEC]... (fault injection, tools/lcm_fault.h) [--check]
+ *               [--can-log FILE] [--can IFACE] [--can-fd] (CAN output of the objects, tools/common/can_out.h)
+ *               [--fault SPEC]... (fault injection, tools/common/lcm_fault.h) [--check]
  *
  * Reads the log's events in order and gives each to the io_lcm binding with
  * the event's timestamp as its receive time (so the frame assembly, timeouts
@@ -20,7 +20,7 @@
  * --det3d NAME selects that detector's defaults, as in good-kitti.
  * --fault SPEC (repeatable) rewrites the event stream before the ingest: camera or LiDAR
  * dropout, late or out-of-order 2D messages, sensor time jumps, a calibration change, an
- * all-NaN sweep (tools/lcm_fault.h). --check verifies, and prints, that nothing was lost
+ * all-NaN sweep (tools/common/lcm_fault.h). --check verifies, and prints, that nothing was lost
  * and the fusion path stayed off the heap: every frame's accounting identities (fuser and
  * tracker), every accepted 3D and 2D message fused or counted (good_lcm.h), and zero heap
  * calls inside ingest, frame assembly, fuser and tracker (the heap guard of tests/support);

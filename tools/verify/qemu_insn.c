@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * A qemu-user TCG plugin (QEMU plugin API version 1, Debian 12's qemu 7.2): the guest instructions
- * executed between the calls of good_soak_mark_begin() and good_soak_mark_end() (tools/soak.c with
+ * executed between the calls of good_soak_mark_begin() and good_soak_mark_end() (tools/verify/good-soak.c with
  * --callgrind), one line per interval to out=FILE. Debian ships no counting plugin, hence this one.
  *
  *   qemu-aarch64 -plugin build/qemu-insn.so,out=FILE [-L / ...] good-soak ... --callgrind
