@@ -58,7 +58,7 @@ if(TARGET good_can_socket)
   good_add_test(test_can SOURCES test_can.c LIBS good::can_socket LABELS "unit;nomalloc")
 endif()
 
-# real data (../shared/data): skipped with a message where it is absent, failing in CI (CI=true)
+# real data (../shared/data): skipped with a message where it is absent, failing where GOOD_NO_SKIP is set (.ci/run)
 set(GOOD_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared real data")
 add_executable(test_kitti_nomalloc test_kitti_nomalloc.c)
 target_link_libraries(test_kitti_nomalloc PRIVATE good::pipeline good_kitti_io good_test_support good::cmocka m)

@@ -12,7 +12,7 @@ python-can's LogReader, decodes every message with cantools and the DBC, and che
   - every decoded value equals the encoded float within half its scaling step (or, outside the
     signal's range, the range limit with the object's Clamped flag set; NaN: the invalid value),
   - the objects are the ones good-kitti wrote to --out (count per frame, score column).
-Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
+Exit 77 (skipped) when DATA_DIR is absent, unless GOOD_NO_SKIP is set (.ci/run sets it): then it fails.
 """
 import argparse
 import math

@@ -6,7 +6,7 @@ defaults, evaluated with tools/eval/kitti_eval.py; fails when the fusion falls b
 3D AP +1.0, Pedestrian +5.0), or when the per-sequence counters do not account for every input.
 
     check_kitti_fusion.py GOOD_KITTI DATA_DIR
-Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
+Exit 77 (skipped) when DATA_DIR is absent, unless GOOD_NO_SKIP is set (.ci/run sets it): then it fails.
 """
 import json
 import os

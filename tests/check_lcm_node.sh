@@ -8,13 +8,13 @@
 # for byte after lcm2kitti; no sweep lost; zero heap calls per loop iteration
 # after the warm-up (good-node-heapcheck counts LCM's own calls too).
 #   check_lcm_node.sh BUILD_DIR DATA_DIR
-# Needs root and iproute2 (CI runs as root); skips (77) otherwise, fails in CI.
+# Needs root and iproute2 (CI runs as root); skips (77) otherwise, fails where GOOD_NO_SKIP is set (.ci/run).
 # GOOD_EMULATOR: a command prefix for cross-built binaries (CMake list, e.g. "qemu-aarch64-static;-L;/").
 set -u
 bin="$1"; root="$2/kitti_tracking"
 emu_list="${GOOD_EMULATOR:-}"
 IFS=';' read -r -a emu <<<"${emu_list//|/;}"
-skip() { if [ -n "${CI:-}" ]; then echo "FAIL (CI): $*"; exit 1; fi; echo "SKIPPED: $*"; exit 77; }
+skip() { if [ -n "${GOOD_NO_SKIP:-}" ]; then echo "FAIL (GOOD_NO_SKIP): $*"; exit 1; fi; echo "SKIPPED: $*"; exit 77; }
 [ -d "$root" ] || skip "$root not found"
 [ "$(id -u)" -eq 0 ] || skip "needs root for ip netns"
 command -v ip >/dev/null || skip "ip (iproute2) not installed"

@@ -6,7 +6,7 @@ an object or a 2D box is used twice); this check also wants at least 70 % of the
 the right 2D box and at most 30 of the 300 false 3D boxes matched (150 without the gate).
 
     check_multicam.py GOOD_MULTICAM DATA_DIR
-Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
+Exit 77 (skipped) when DATA_DIR is absent, unless GOOD_NO_SKIP is set (.ci/run sets it): then it fails.
 """
 import os
 import re

@@ -6,7 +6,7 @@
  * heap (tools code, before the guard starts). Runs on host and under qemu.
  *
  *   test_kitti_nomalloc DATA_DIR   (DATA_DIR = ../shared/data)
- * Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
+ * Exit 77 (skipped) when DATA_DIR is absent, unless GOOD_NO_SKIP is set (.ci/run sets it): then it fails.
  */
 #include "good_test.h"
 
@@ -67,8 +67,8 @@ int main(int argc, char **argv)
     };
     snprintf(g_root, sizeof g_root, "%s/kitti_tracking", argc > 1 ? argv[1] : "../shared/data");
     if (stat(g_root, &sb) != 0) {
-        if (getenv("CI") != NULL) {
-            fprintf(stderr, "test_kitti_nomalloc: %s is missing, and CI must have it\n", g_root);
+        if (getenv("GOOD_NO_SKIP") != NULL) {
+            fprintf(stderr, "test_kitti_nomalloc: %s is missing, and GOOD_NO_SKIP is set (CI must have it)\n", g_root);
             return 1;
         }
         printf("SKIPPED: %s not found (the real-data tests need ../shared/data beside the clone)\n", g_root);

@@ -5,7 +5,7 @@
  * input accounted for, ids that stay with one class and appear once per frame. Runs on host and under qemu.
  *
  *   test_track_kitti DATA_DIR   (DATA_DIR = ../shared/data)
- * Exit 77 (skipped) when DATA_DIR is absent, unless CI is set: then it fails.
+ * Exit 77 (skipped) when DATA_DIR is absent, unless GOOD_NO_SKIP is set (.ci/run sets it): then it fails.
  */
 #include "good_test.h"
 
@@ -86,8 +86,8 @@ int main(int argc, char **argv)
     };
     snprintf(g_root, sizeof g_root, "%s/kitti_tracking", argc > 1 ? argv[1] : "../shared/data");
     if (stat(g_root, &sb) != 0) {
-        if (getenv("CI") != NULL) {
-            fprintf(stderr, "test_track_kitti: %s is missing, and CI must have it\n", g_root);
+        if (getenv("GOOD_NO_SKIP") != NULL) {
+            fprintf(stderr, "test_track_kitti: %s is missing, and GOOD_NO_SKIP is set (CI must have it)\n", g_root);
             return 1;
         }
         printf("SKIPPED: %s not found (the real-data tests need ../shared/data beside the clone)\n", g_root);

@@ -17,6 +17,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root_dir="$(cd "$here/../.." && pwd)"
 if ! command -v qemu-system-x86_64 >/dev/null; then
   echo "SKIPPED: qemu-system-x86_64 not found (apt-get install qemu-system-x86; tools/scripts/install-deps.sh does)"
+  [ -z "${GOOD_NO_SKIP:-}" ] || { echo "FAIL: GOOD_NO_SKIP is set"; exit 1; }
   exit 77
 fi
 for t in busybox candump; do

@@ -139,7 +139,7 @@ def main():
     ap.add_argument("--check", action="store_true")
     ap.add_argument("--png", metavar="DIR", help="render, per case, the frame with the most added cuboids (plot_kitti)")
     a = ap.parse_args()
-    if a.check:  # exit 77 (skipped) without the data unless CI is set
+    if a.check:  # exit 77 (skipped) without the data unless GOOD_NO_SKIP is set
         sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
         import shared_data
         rc = shared_data.missing(os.path.join(a.data, "kitti_tracking", "training", "velodyne"))

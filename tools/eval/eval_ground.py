@@ -56,7 +56,7 @@ def main():
     ap.add_argument("--extra", default="", help="more good-ground arguments, e.g. '--slope 0.15 --tol 0.1'")
     ap.add_argument("--check", action="store_true",
                     help="exit 1 unless >= 99 %% of the in-box points are non-ground and the median error <= 0.08 m; "
-                         "exit 77 (skipped) without the data unless CI is set")
+                         "exit 77 (skipped) without the data unless GOOD_NO_SKIP is set")
     a = ap.parse_args()
     if a.check:
         sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))

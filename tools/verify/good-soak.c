@@ -19,7 +19,7 @@
  *     --rss-tol-kb (default 256) above pass 1's is a failure.
  * Prints one line per K passes (default 10; and the first, the last and any failing
  * pass): RSS, heap calls, hash, frames/s. Exit 0 on success, 1 on a failure, 2 on a
- * usage error, 77 when DIR is missing (skipped) unless the environment has CI (then 1).
+ * usage error, 77 when DIR is missing (skipped) unless the environment has GOOD_NO_SKIP (then 1).
  *
  * --worst K: the worst-case frames (docs/PERFORMANCE.md): each frame's fuser + tracker time, the
  * minimum over the passes (the frame's own cost, without the machine's noise) and the maximum,
@@ -239,8 +239,8 @@ int main(int argc, char **argv)
         return 2;
     }
     if (stat(root, &sb) != 0) {
-        if (getenv("CI") != NULL) {
-            fprintf(stderr, "good-soak: %s is missing, and CI must have it\n", root);
+        if (getenv("GOOD_NO_SKIP") != NULL) {
+            fprintf(stderr, "good-soak: %s is missing, and GOOD_NO_SKIP is set (CI must have it)\n", root);
             return 1;
         }
         printf("SKIPPED: %s not found (the real-data checks need ../shared/data beside the clone)\n", root);
