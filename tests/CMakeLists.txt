@@ -95,6 +95,9 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.py
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/examples/quickstart.c)
   set_tests_properties(readme_quickstart PROPERTIES LABELS unit)
+  # the house rules of tools/ (docs/tools.md): where a CLI, benchmark, evaluator goes; no tool reaching into tests/
+  add_test(NAME house_layout COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_house.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(house_layout PROPERTIES LABELS unit)
   add_test(NAME kitti_eval_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/test_kitti_eval.py)
   set_tests_properties(kitti_eval_pytest PROPERTIES LABELS integration)
   if(NOT GOOD_SANITIZE)
