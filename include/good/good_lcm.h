@@ -6,7 +6,7 @@
  * @brief LCM in and out (lib/io_lcm, Linux, optional): message validation,
  *        frame assembly, fused objects and diagnostics to LCM.
  *
- * Wire types are the lcm/ *.lcm files (package good_msg, generated at build
+ * Wire types are the lib/io_lcm/types/ *.lcm files (package good_msg, generated at build
  * time with `lcm-gen -c --c-no-pubsub`): fixed-size arrays with an explicit
  * count only, so that decoding allocates nothing. Channels:
  *

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
-# io_lcm: the .lcm types (lcm/*.lcm, generated at build time with
+# io_lcm: the .lcm types (types/*.lcm, generated at build time with
 # `lcm-gen -c --c-no-pubsub`: codec only, no _publish helper that mallocs),
 # frame assembly and the LCM binding. Linux only, optional (GOOD_WITH_LCM).
-file(GLOB GOOD_LCM_TYPES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcm/*.lcm)
+file(GLOB GOOD_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/types/*.lcm)
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/lcmgen)
 set(GOOD_LCM_GEN_SOURCES "")
 set(GOOD_LCM_GEN_HEADERS "")
@@ -15,7 +15,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen}
   COMMAND ${LCM_GEN} -c --c-no-pubsub --c-cpath ${_gen} --c-hpath ${_gen} ${GOOD_LCM_TYPES}
   DEPENDS ${GOOD_LCM_TYPES}
-  COMMENT "lcm-gen -c --c-no-pubsub lcm/*.lcm")
+  COMMENT "lcm-gen -c --c-no-pubsub types/*.lcm")
 
 # The generated codec: plain C, only <lcm/lcm_coretypes.h>; not held to the project's warning set.
 add_library(good_lcm_types STATIC ${GOOD_LCM_GEN_SOURCES})
