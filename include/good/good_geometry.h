@@ -154,6 +154,24 @@ bool good_box2d_valid(const good_box2d_t *b);
 /** @brief Axis-aligned IoU of two image boxes, in [0, 1]. */
 good_status_t good_iou_2d(const good_box2d_t *a, const good_box2d_t *b, float *iou);
 
+/**
+ * @brief Height of the plane z = plane[0] + plane[1] x + plane[2] y at (x, y): the flat ground of the
+ *        stages (good_ground_config_t::plane), evaluated in this one place.
+ * @param[in] plane  c0 (m), c1, c2 (m/m); same frame as x, y
+ * @return z (m); not finite when an input is not
+ */
+float good_plane_z(const float plane[3], float x, float y);
+
+/**
+ * @brief Inverse of a 3x3 matrix (row-major, double: calibration matrices can be badly scaled), by the
+ *        adjugate over the determinant.
+ * @param[in] A       the matrix
+ * @param[out] A_inv  its inverse; untouched unless GOOD_OK
+ * @return GOOD_OK; GOOD_ERR_NUMERIC when |det A| <= 1e-12 or det A is NaN (singular or not finite);
+ *         GOOD_ERR_INVAL for NULL
+ */
+good_status_t good_mat3_inv_d(const double A[9], double A_inv[9]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -43,6 +43,35 @@ typedef enum good_status {
 /** @brief A short constant name for a status ("GOOD_OK", ...); never NULL. */
 const char *good_status_str(good_status_t s);
 
+/**
+ * @brief Offer one candidate to a bounded list of the k highest scores: the one truncation rule of
+ *        GOOD_NOTE_TRUNCATED ("highest scores kept"), used by every stage that drops over capacity.
+ *
+ * top_score[0..n) and top_idx[0..n) hold the candidates kept so far, highest score first. Start with
+ * n = 0 and offer the candidates in input order, passing back the returned count each time. The result is
+ * the first k candidates of the input stably sorted by descending score:
+ * - ties: the earlier offer ranks first, and a full list keeps it (a later equal score is not taken);
+ * - NaN ranks below every number (it is stored as -Inf, and ties with -Inf).
+ * No heap, no recursion, O(k) per offer. good_select_input_order() turns the list back to input order.
+ *
+ * @param[in,out] top_score scores kept, descending; room for k
+ * @param[in,out] top_idx   the caller's indices of those candidates (not interpreted); room for k
+ * @param[in] n_kept        candidates held (the previous return value; 0 at the start), <= k
+ * @param[in] k             capacity of the list
+ * @param[in] score         the candidate's score
+ * @param[in] idx           the candidate's index, 0..INT16_MAX (the range of good_object_t::idx_3d)
+ * @return the new number held, min(n_kept + 1, k); 0 when k == 0 or a pointer is NULL
+ */
+size_t good_select_top(float *top_score, int16_t *top_idx, size_t n_kept, size_t k, float score, int16_t idx);
+
+/**
+ * @brief Sort indices ascending (insertion sort, for lists of a capacity's length): a good_select_top()
+ *        list back to input order. NULL does nothing.
+ * @param[in,out] idx  n indices
+ * @param[in] n        their number
+ */
+void good_select_input_order(int16_t *idx, size_t n);
+
 /** Object classes. Detectors' own ids are mapped onto these in the adapters. */
 typedef enum good_class {
     GOOD_CLASS_CAR = 0,

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* Angles, cuboid corners, point-in-box, projection, image-box IoU. */
+/* Angles, box validity, cuboid corners, point-in-box, projection, image-box IoU, plane height, 3x3 inverse. */
 #include <math.h>
 
 #include "good/good_geometry.h"
@@ -54,6 +54,20 @@ double good_wrap_pi_d(double a)
         r += two_pi;
     }
     return r;
+}
+
+bool good_box3d_valid(const good_box3d_t *b)
+{
+    int k;
+    if (b == NULL) {
+        return false;
+    }
+    for (k = 0; k < 3; k++) {
+        if (!isfinite(b->center[k]) || !isfinite(b->size_m[k]) || !(b->size_m[k] > 0.0f)) {
+            return false;
+        }
+    }
+    return isfinite(b->yaw) != 0;
 }
 
 /* Signs of the corners in the box frame, see good_box3d_corners(). */
@@ -278,4 +292,39 @@ good_status_t good_iou_2d(const good_box2d_t *a, const good_box2d_t *b, float *i
         *iou = r < 1.0f ? r : 1.0f;
     }
     return GOOD_OK;
+}
+
+float good_plane_z(const float plane[3], float x, float y)
+{
+    return plane[0] + (plane[1] * x) + (plane[2] * y);
+}
+
+good_status_t good_mat3_inv_d(const double A[9], double A_inv[9])
+{
+    good_status_t st = GOOD_ERR_NUMERIC;
+    double a, b, c, d, e, f, g, h, k, det;
+    GOOD_ASSERT_OR_RETURN(A != NULL && A_inv != NULL, GOOD_ERR_INVAL);
+    a = A[0];
+    b = A[1];
+    c = A[2];
+    d = A[3];
+    e = A[4];
+    f = A[5];
+    g = A[6];
+    h = A[7];
+    k = A[8];
+    det = ((a * ((e * k) - (f * h))) - (b * ((d * k) - (f * g)))) + (c * ((d * h) - (e * g)));
+    if (fabs(det) > 1e-12) { /* NaN fails too */
+        A_inv[0] = ((e * k) - (f * h)) / det;
+        A_inv[1] = ((c * h) - (b * k)) / det;
+        A_inv[2] = ((b * f) - (c * e)) / det;
+        A_inv[3] = ((f * g) - (d * k)) / det;
+        A_inv[4] = ((a * k) - (c * g)) / det;
+        A_inv[5] = ((c * d) - (a * f)) / det;
+        A_inv[6] = ((d * h) - (e * g)) / det;
+        A_inv[7] = ((b * g) - (a * h)) / det;
+        A_inv[8] = ((a * e) - (b * d)) / det;
+        st = GOOD_OK;
+    }
+    return st;
 }

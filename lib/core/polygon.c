@@ -63,20 +63,6 @@ static void sincos_d(double a, double *s, double *c)
 #undef SINCOS
 #undef ISFINITE
 
-bool good_box3d_valid(const good_box3d_t *b)
-{
-    int k;
-    if (b == NULL) {
-        return false;
-    }
-    for (k = 0; k < 3; k++) {
-        if (!isfinite(b->center[k]) || !isfinite(b->size_m[k]) || !(b->size_m[k] > 0.0f)) {
-            return false;
-        }
-    }
-    return isfinite(b->yaw) != 0;
-}
-
 static bool box3d_d_valid(const good_box3d_d_t *b)
 {
     int k;
