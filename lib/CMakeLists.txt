@@ -20,7 +20,13 @@ if(GOOD_FUZZ)
   target_compile_options(good_ground PRIVATE -fno-sanitize-coverage=trace-cmp)
 endif()
 # the tracker's sources (tests/ builds them again with UNIT_TESTING)
-set(GOOD_TRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/track/track.c CACHE INTERNAL "")
+set(GOOD_TRACK_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/track/track.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/track/kf.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/track/assign.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/track/life.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/track/emit.c
+  CACHE INTERNAL "")
 good_stage(track SOURCES ${GOOD_TRACK_SOURCES})
 # CAN output: the encoder (DBC layout, CRC, candump lines) is plain C99 and part of the bare-metal
 # build; the SocketCAN writer is Linux only (GOOD_WITH_SOCKETCAN)

@@ -1,0 +1,162 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The tracker's output (docs/stages/track.md): the detections in input order with their track's id,
+ * velocity and age, then the coasting tracks; over the output capacity the lowest scores go (the one
+ * rule of good_select_top). Boxes back to the sensor frame. Plain C99, no heap.
+ */
+#include <math.h>
+
+#include "good/good_geometry.h"
+#include "track_internal.h"
+
+/* tracker frame -> sensor frame (R^T (p - t)) */
+static void box_to_sensor(const good_pose3_t *T, const good_box3d_t *b, good_box3d_t *o)
+{
+    const float *R = T->R;
+    const float c = cosf(b->yaw), s = sinf(b->yaw);
+    const float d[3] = {b->center[0] - T->t[0], b->center[1] - T->t[1], b->center[2] - T->t[2]};
+    int i;
+    *o = *b;
+    for (i = 0; i < 3; i++) {
+        o->center[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
+    }
+    o->yaw = good_wrap_pi(atan2f(R[1] * c + R[4] * s, R[0] * c + R[3] * s));
+}
+
+static void vel_to_sensor(const good_pose3_t *T, const float v[3], float o[3])
+{
+    int i;
+    if (T == NULL) {
+        o[0] = v[0];
+        o[1] = v[1];
+        o[2] = v[2];
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        o[i] = T->R[i] * v[0] + T->R[3 + i] * v[1] + T->R[6 + i] * v[2];
+    }
+}
+
+/* More detections than out_cap: the lowest final scores (a tentative track's scaled) are marked with
+ * det_src = -1 - src, the kept ones chosen by good_select_top (ties: the earlier detection stays). */
+static void drop_lowest(good_track_state_t *st, int n_det, size_t out_cap, good_track_stats_t *s)
+{
+    const good_track_config_t *cfg = st->cfg;
+    size_t kept = 0;
+    size_t m;
+    int j;
+    for (j = 0; j < n_det; j++) {
+        float sc = st->det[j].score;
+        if (st->det_trk[j] >= 0 && !st->tracks[st->det_trk[j]].confirmed) {
+            sc *= cfg->cls[st->det[j].class_id].tentative_score_scale;
+        }
+        kept = good_select_top(st->hu, st->ri, kept, out_cap, sc, (int16_t)j);
+        st->hused[j] = 0u;
+    }
+    for (m = 0; m < kept; m++) {
+        st->hused[st->ri[m]] = 1u;
+    }
+    for (j = 0; j < n_det; j++) {
+        if (st->hused[j] == 0u) {
+            st->det_src[j] = (int16_t)(-1 - st->det_src[j]);
+            s->drop_output++;
+        }
+    }
+}
+
+bool good_track_emit(good_track_state_t *st, const good_object_t *in, int n_det, const good_pose3_t *T,
+                     good_object_t *out, size_t out_cap, size_t *n_out, good_track_stats_t *s)
+{
+    const good_track_config_t *cfg = st->cfg;
+    bool truncated = false;
+    size_t k;
+    int i, j, nc;
+    /* the detections in input order, then coasting tracks (lowest priority) */
+    if ((size_t)n_det > out_cap) {
+        truncated = true;
+        drop_lowest(st, n_det, out_cap, s);
+    }
+    k = 0;
+    for (j = 0; j < n_det; j++) {
+        good_object_t *o;
+        const int ti = st->det_trk[j];
+        if (st->det_src[j] < 0) {
+            st->det_src[j] = (int16_t)(-1 - st->det_src[j]);
+            continue;
+        }
+        o = &out[k++];
+        *o = in[st->det_src[j]];
+        o->track_id = 0;
+        o->age = 0;
+        o->velocity[0] = o->velocity[1] = o->velocity[2] = 0.0f;
+        if (ti < 0) {
+            s->n_out_untracked++;
+            continue;
+        }
+        {
+            const good_track_t *t = &st->tracks[ti];
+            vel_to_sensor(T, &t->x[7], o->velocity);
+            o->age = t->age;
+            if (t->confirmed) {
+                o->track_id = t->id;
+                s->n_out_confirmed++;
+                if (cfg->cls[t->class_id].box_output == GOOD_TRACK_BOX_FILTERED) {
+                    good_box3d_t b;
+                    good_track_kf_box(t, &b);
+                    b.score = o->box.score;
+                    if (T != NULL) {
+                        box_to_sensor(T, &b, &o->box);
+                    } else {
+                        o->box = b;
+                    }
+                }
+            } else {
+                o->box.score *= cfg->cls[t->class_id].tentative_score_scale;
+                s->n_out_tentative++;
+            }
+        }
+    }
+    nc = 0;
+    for (i = 0; i < st->n_tracks; i++) {
+        const good_track_t *t = &st->tracks[i];
+        good_object_t *o;
+        good_box3d_t b;
+        float sc = t->last.box.score;
+        uint16_t m;
+        if (t->misses == 0 || t->misses > cfg->cls[t->class_id].emit_coast_frames || !t->confirmed ||
+            t->hits < cfg->cls[t->class_id].coast_min_hits) {
+            continue;
+        }
+        if (k >= out_cap) {
+            truncated = true;
+            break;
+        }
+        for (m = 0; m < t->misses; m++) {
+            sc *= cfg->coast_decay;
+        }
+        o = &out[k++];
+        *o = t->last;
+        good_track_kf_box(t, &b);
+        b.score = sc;
+        if (T != NULL) {
+            box_to_sensor(T, &b, &o->box);
+        } else {
+            o->box = b;
+        }
+        o->provenance = GOOD_PROV_TRACKED;
+        o->idx_3d = -1;
+        o->idx_2d = -1;
+        o->camera = -1;
+        o->score_3d = 0.0f;
+        o->score_2d = 0.0f;
+        o->match_conf = 0.0f;
+        o->refine_status = 0;
+        o->track_id = t->id;
+        o->age = t->age;
+        vel_to_sensor(T, &t->x[7], o->velocity);
+        nc++;
+    }
+    s->n_out_coast = (uint32_t)nc;
+    *n_out = k;
+    return truncated;
+}
