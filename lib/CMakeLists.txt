@@ -41,7 +41,8 @@ if(NOT GOOD_MINIMAL)
   # add uses libccd (Debian's, shared): not part of the bare-metal build
   good_stage(add SOURCES add/add.c DEPS good::ccd)
   target_link_libraries(good_add PUBLIC good_ground)
-  good_stage(pipeline SOURCES pipeline/pipeline.c DEPS good_match good_refine good_add good_ground)
+  good_stage(pipeline SOURCES pipeline/pipeline.c pipeline/ingest.c pipeline/associate.c pipeline/refined.c
+             pipeline/kod.c pipeline/add_stage.c DEPS good_match good_refine good_add good_ground)
   target_link_libraries(good_pipeline PUBLIC good_match good_refine good_add good_ground)
   if(GOOD_WITH_LCM)
     # LCM in and out (Linux, optional): .lcm types, frame assembly, the LCM binding
