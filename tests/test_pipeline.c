@@ -279,6 +279,25 @@ static void test_pipeline_bad_calibration_rejected(void **state)
     assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_CAPACITY);
 }
 
+/* The ground plane has one source of truth, ground.plane: ground_plane (its old copy) must agree. */
+static void test_pipeline_ground_plane_copies_must_agree(void **state)
+{
+    good_fuser_t f;
+    good_fuser_config_t cfg;
+    (void)state;
+    good_fuser_config_default(&cfg);
+    assert_float_equal(cfg.ground_plane[0], cfg.ground.plane[0], 0.0f); /* the defaults agree */
+    assert_float_equal(cfg.ground_plane[2], cfg.ground.plane[2], 0.0f);
+    cfg.ground.plane[0] = -1.5f; /* one copy changed */
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_ERR_INVAL);
+    cfg.ground.plane[0] = cfg.ground_plane[0];
+    cfg.ground_plane[1] = 0.01f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_ERR_INVAL);
+    cfg.ground.plane[1] = 0.01f; /* both */
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
+    good_fuser_deinit(&f);
+}
+
 /* a scan: ground at -1.73 m and returns from the near faces of the boxes */
 static size_t scan(float *pts, size_t cap, const good_box3d_t *b, size_t nb, good_rng_t *r)
 {
@@ -478,6 +497,7 @@ int main(void)
         cmocka_unit_test(test_pipeline_two_cameras_match_once),
         cmocka_unit_test(test_pipeline_bad_input_is_counted),
         cmocka_unit_test(test_pipeline_bad_calibration_rejected),
+        cmocka_unit_test(test_pipeline_ground_plane_copies_must_agree),
         cmocka_unit_test(test_pipeline_zero_heap_per_frame),
         cmocka_unit_test(test_pipeline_point_clouds),
         cmocka_unit_test(test_pipeline_random_garbage_accounted),

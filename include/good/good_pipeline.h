@@ -61,9 +61,9 @@ typedef struct good_fuser_config {
     bool enable_kod;             /**< delete weak unmatched 3D boxes; default true */
     bool enable_add;             /**< add cuboids for unmatched 2D boxes (needs the workspace); default true */
     bool enable_ground;          /**< build the ground grid from the frame's points (needs the workspace);
-                                      default true; off or without points: ground_plane */
+                                      default true; off or without points: ground.plane */
     good_ground_config_t ground; /**< ground grid */
-    bool refine_on_plane;        /**< frames without a grid: refine's ground term against ground_plane
+    bool refine_on_plane;        /**< frames without a grid: refine's ground term against ground.plane
                                       (true) or no ground term (false, default: measured better) */
     good_add_config_t add;       /**< add stage */
     uint32_t max_points;         /**< points used per frame; more are subsampled evenly (counted); > 0 */
@@ -76,7 +76,10 @@ typedef struct good_fuser_config {
     good_score_map_t score2d;    /**< raw 2D score -> [0, 1] */
     uint8_t score_fuse;          /**< good_score_fuse_t for refined objects */
     float score_boost;           /**< for GOOD_FUSE_BOOST, in [0, 1] */
-    float ground_plane[3];       /**< z_ground(x, y) = c0 + c1 x + c2 y (LiDAR frame, m) */
+    float ground_plane[3];       /**< z_ground(x, y) = c0 + c1 x + c2 y (LiDAR frame, m): a second copy of
+                                      ground.plane, which is the one used (the grid's fallback, add's ray, refine
+                                      with refine_on_plane); must equal it (good_fuser_init refuses otherwise);
+                                      set both, or keep the defaults. Kept for compatibility: to be removed */
     float w_near_m;              /**< near plane (m), > 0 */
     float image_margin_px;       /**< a 3D box is a candidate in a camera when its centre projects within the image grown by this (px) */
     uint16_t max_boxes_3d;       /**< run-time limit <= GOOD_MAX_BOXES_3D */
@@ -174,7 +177,7 @@ void good_fuser_config_default(good_fuser_config_t *cfg);
  * @brief Check config and calibration; set up the stages. The config is kept by pointer.
  * @return GOOD_OK; GOOD_ERR_RANGE for a camera with a non-finite value, a singular P, a size <= 0, or an
  *         extrinsic R that is not a rotation (R R^T = I within 1e-3, det R > 0); GOOD_ERR_INVAL,
- *         GOOD_ERR_CAPACITY for the config
+ *         GOOD_ERR_CAPACITY for the config (GOOD_ERR_INVAL too when ground_plane differs from ground.plane)
  */
 good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib);
 

@@ -77,7 +77,7 @@ size_t good_fuser_add(good_fuser_t *f, const good_frame_t *in, const good_ground
         acam.height_px = cam->height_px;
         acam.w_near_m = cfg->w_near_m;
         (void)good_add_collect(&f->add, &acam, f->add_box, n_cand, in->points, n_pts, pt_stride, ground,
-                               cfg->ground_plane);
+                               cfg->ground.plane);
         s->points_decimated += f->add.n_decimated;
         for (j = 0; j < n_cand; j++) {
             good_box3d_t box;
@@ -85,7 +85,7 @@ size_t good_fuser_add(good_fuser_t *f, const good_frame_t *in, const good_ground
             good_object_t *o;
             size_t i;
             bool dup = false;
-            (void)good_add_build(&f->add, j, &acam, ground, cfg->ground_plane, &box, &info);
+            (void)good_add_build(&f->add, j, &acam, ground, cfg->ground.plane, &box, &info);
             if (info.outcome == GOOD_ADD_HORIZON) {
                 s->add_horizon++;
                 continue;

@@ -52,7 +52,10 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     cfg->score2d.scale = 1.0f;
     cfg->score_fuse = GOOD_FUSE_BOOST;
     cfg->score_boost = 0.75f;
-    cfg->ground_plane[0] = -1.73f; /* KITTI: the Velodyne is 1.73 m above the road */
+    /* KITTI: the Velodyne is 1.73 m above the road; the same plane as ground.plane (good_fuser_init checks) */
+    cfg->ground_plane[0] = cfg->ground.plane[0];
+    cfg->ground_plane[1] = cfg->ground.plane[1];
+    cfg->ground_plane[2] = cfg->ground.plane[2];
     cfg->w_near_m = 0.1f;
     cfg->image_margin_px = 0.0f;
     cfg->max_boxes_3d = GOOD_MAX_BOXES_3D;
@@ -156,6 +159,17 @@ static bool camera_ok(const good_camera_t *c)
     }
 }
 
+/* The same three coefficients (finite ones: init checks ground_plane first). */
+static bool same_plane(const float a[3], const float b[3])
+{
+    int i;
+    bool same = true;
+    for (i = 0; i < 3; i++) {
+        same = same && !(a[i] < b[i]) && !(a[i] > b[i]);
+    }
+    return same;
+}
+
 good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib)
 {
     good_status_t st;
@@ -175,6 +189,9 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
         !isfinite(cfg->kod_min_height_px) || !(cfg->kod_max_occlusion >= 0.0f && cfg->kod_max_occlusion <= 1.0f) ||
         cfg->max_points == 0u) {
         return GOOD_ERR_INVAL;
+    }
+    if (!same_plane(cfg->ground_plane, cfg->ground.plane)) {
+        return GOOD_ERR_INVAL; /* two copies of one plane: ground.plane is the one used */
     }
     for (k = 0; k < GOOD_MAX_CLASSES; k++) {
         if (!isfinite(cfg->kod_threshold[k])) {

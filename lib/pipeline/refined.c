@@ -61,7 +61,7 @@ size_t good_fuser_refine(good_fuser_t *f, size_t n3, const good_ground_state_t *
             pr.width_px = cam->width_px;
             pr.height_px = cam->height_px;
             pr.z_ground = ground != NULL ? good_ground_z(ground, pr.det.center[0], pr.det.center[1])
-                          : cfg->refine_on_plane ? good_plane_z(cfg->ground_plane, pr.det.center[0], pr.det.center[1])
+                          : cfg->refine_on_plane ? good_plane_z(cfg->ground.plane, pr.det.center[0], pr.det.center[1])
                                                  : NAN;
             rs = good_refine_step(&f->refine, &pr, &rr);
             s->refine_evals += rr.n_evals;
