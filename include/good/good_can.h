@@ -141,7 +141,8 @@ typedef struct good_can_enc {
     uint8_t pending_status;     /**< flags for the next header (PREV_DROPPED) */
     bool have_last;
     int64_t last_t_us;
-    uint16_t sel[GOOD_CAN_MAX_OBJECTS]; /**< scratch of the top-score selection */
+    uint16_t sel[GOOD_CAN_MAX_OBJECTS]; /**< unused since the selection is good_select_top (on the stack); kept
+                                             for the layout until the API pass */
 } good_can_enc_t;
 
 /** Decoded message (good_can_decode). */
@@ -171,11 +172,11 @@ good_status_t good_can_enc_init(good_can_enc_t *st, const good_can_config_t *cfg
 /**
  * @brief Encode one frame of fused objects (no heap, bounded by max_objects).
  *
- * Objects beyond max_objects: the highest box.score are kept (ties: lower index), in input order;
- * the header's TRUNCATED flag is set. Values are converted with the DBC's factor and offset and
- * rounded to the nearest step; out of range they are clamped and flagged; NaN becomes the invalid
- * value. Vx, Vy are good_object_t::velocity[0..1] for tracked objects (track_id != 0) and the
- * invalid (not-available) value for untracked ones; they do not count as NaN in the stats then.
+ * Objects beyond max_objects: the highest box.score are kept (good_select_top: ties the lower index, NaN
+ * lowest), in input order; the header's TRUNCATED flag is set. Values are converted with the DBC's
+ * factor and offset and rounded to the nearest step; out of range they are clamped and flagged; NaN
+ * becomes the invalid value. Vx, Vy are good_object_t::velocity[0..1] for tracked objects (track_id != 0)
+ * and the invalid (not-available) value for untracked ones; they do not count as NaN in the stats then.
  * @param[in,out] st   encoder
  * @param[in]  t_us    frame time (us since the epoch), sent in ms modulo 2^32
  * @param[in]  objs    fused objects (LiDAR frame), may be NULL when n == 0

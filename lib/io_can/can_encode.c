@@ -236,48 +236,20 @@ static good_can_msg_t *new_msg(good_can_frame_t *out, uint32_t id, uint8_t len)
     return m;
 }
 
-/* Indices of the k highest scores (ties: lower index), in input order. NaN scores rank lowest. */
-static void select_top(good_can_enc_t *st, const good_object_t *objs, size_t n, uint16_t k, uint16_t *out)
+/* Indices of the k highest scores in input order: good_select_top (ties: the lower index; NaN ranks
+ * lowest). Objects beyond index INT16_MAX are not candidates (k <= 255 others always are). */
+static void select_top(const good_object_t *objs, size_t n, uint16_t k, uint16_t *out)
 {
-    uint16_t m = 0, i;
+    float top_score[GOOD_CAN_MAX_OBJECTS];
+    int16_t top_idx[GOOD_CAN_MAX_OBJECTS];
+    size_t m = 0;
     size_t j;
-    for (j = 0; j < n; j++) {
-        float s = objs[j].box.score;
-        uint16_t pos;
-        if (isnan(s) != 0) {
-            s = -INFINITY;
-        }
-        /* insertion into st->sel, kept sorted by score descending */
-        pos = m;
-        while (pos > 0) {
-            float t = objs[st->sel[pos - 1]].box.score;
-            if (isnan(t) != 0) {
-                t = -INFINITY;
-            }
-            if (t >= s) {
-                break;
-            }
-            pos--;
-        }
-        if (pos >= k) {
-            continue;
-        }
-        if (m < k) {
-            m++;
-        }
-        for (i = (uint16_t)(m - 1u); i > pos; i--) {
-            st->sel[i] = st->sel[i - 1u];
-        }
-        st->sel[pos] = (uint16_t)j;
+    for (j = 0; (j < n) && (j <= (size_t)INT16_MAX); j++) {
+        m = good_select_top(top_score, top_idx, m, k, objs[j].box.score, (int16_t)j);
     }
-    /* back to input order (insertion sort of k <= 255 indices) */
-    for (i = 0; i < m; i++) {
-        uint16_t v = st->sel[i], p = i;
-        while (p > 0 && out[p - 1u] > v) {
-            out[p] = out[p - 1u];
-            p--;
-        }
-        out[p] = v;
+    good_select_input_order(top_idx, m);
+    for (j = 0; j < m; j++) {
+        out[j] = (uint16_t)top_idx[j];
     }
 }
 
@@ -310,7 +282,7 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
 
     if (n > st->cfg.max_objects) {
         n_obj = st->cfg.max_objects;
-        select_top(st, objs, n, n_obj, out->src);
+        select_top(objs, n, n_obj, out->src);
         out->status |= (uint8_t)GOOD_CAN_STATUS_TRUNCATED;
         st->stats.frames_truncated++;
         st->stats.objects_truncated += (uint32_t)(n - n_obj);

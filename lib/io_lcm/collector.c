@@ -189,19 +189,37 @@ static bool is_late(const good_collector_t *c, int64_t t_us)
     return c->have_emitted && t_us <= c->last_t_us;
 }
 
-/* Over capacity: keep the cap highest scores (ties: the earlier box), in input order otherwise
- * disturbed only where a box replaced a weaker one. */
-#define KEEP_TOP(dst, src, n, cap)                                                                           \
-    do {                                                                                                     \
-        size_t i_, j_, lo_;                                                                                  \
-        memcpy((dst), (src), (cap) * sizeof *(src));                                                         \
-        for (i_ = (cap); i_ < (n); i_++) {                                                                   \
-            for (lo_ = 0, j_ = 1; j_ < (cap); j_++) {                                                        \
-                if ((dst)[j_].score < (dst)[lo_].score) lo_ = j_;                                            \
-            }                                                                                                \
-            if ((src)[i_].score > (dst)[lo_].score) (dst)[lo_] = (src)[i_];                                  \
-        }                                                                                                    \
-    } while (0)
+/* Over capacity: the cap highest scores of src[0..n) into dst, in input order (good_select_top: ties the
+ * earlier box, NaN lowest; boxes beyond index INT16_MAX are not candidates, cap <= 4096 others are). */
+static void keep_top_3d(good_box3d_t *dst, const good_box3d_t *src, size_t n, size_t cap)
+{
+    float top_score[GOOD_MAX_BOXES_3D];
+    int16_t top_idx[GOOD_MAX_BOXES_3D];
+    size_t m = 0;
+    size_t i;
+    for (i = 0; i < n && i <= (size_t)INT16_MAX; i++) {
+        m = good_select_top(top_score, top_idx, m, cap, src[i].score, (int16_t)i);
+    }
+    good_select_input_order(top_idx, m);
+    for (i = 0; i < m; i++) {
+        dst[i] = src[top_idx[i]];
+    }
+}
+
+static void keep_top_2d(good_box2d_t *dst, const good_box2d_t *src, size_t n, size_t cap)
+{
+    float top_score[GOOD_MAX_BOXES_2D];
+    int16_t top_idx[GOOD_MAX_BOXES_2D];
+    size_t m = 0;
+    size_t i;
+    for (i = 0; i < n && i <= (size_t)INT16_MAX; i++) {
+        m = good_select_top(top_score, top_idx, m, cap, src[i].score, (int16_t)i);
+    }
+    good_select_input_order(top_idx, m);
+    for (i = 0; i < m; i++) {
+        dst[i] = src[top_idx[i]];
+    }
+}
 
 static void attach_2d(good_collector_t *c, good_collector_slot_t *sl, uint8_t cam, const good_box2d_t *boxes,
                       size_t n)
@@ -209,7 +227,7 @@ static void attach_2d(good_collector_t *c, good_collector_slot_t *sl, uint8_t ca
     const size_t k = n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > k) {
-        KEEP_TOP(sl->box2d[cam], boxes, n, k);
+        keep_top_2d(sl->box2d[cam], boxes, n, k);
         c->cnt.drop_capacity += n - k;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (k > 0u) {
@@ -269,7 +287,7 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
     k = n < GOOD_MAX_BOXES_3D ? n : GOOD_MAX_BOXES_3D;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > k) {
-        KEEP_TOP(sl->box3d, boxes, n, k);
+        keep_top_3d(sl->box3d, boxes, n, k);
         c->cnt.drop_capacity += n - k;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (k > 0u) {
@@ -369,7 +387,7 @@ good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int
     slot_q->n = (uint16_t)(n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D);
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > slot_q->n) {
-        KEEP_TOP(slot_q->box, boxes, n, (size_t)slot_q->n);
+        keep_top_2d(slot_q->box, boxes, n, (size_t)slot_q->n);
         c->cnt.drop_capacity += n - slot_q->n;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (slot_q->n > 0u) {
