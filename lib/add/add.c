@@ -77,12 +77,12 @@ good_status_t good_add_init(good_add_state_t *st, const good_add_config_t *cfg, 
 
 static float ground_z(const good_ground_state_t *g, const float plane[3], float x, float y)
 {
-    return g != NULL ? good_ground_z(g, x, y) : plane[0] + plane[1] * x + plane[2] * y;
+    return g != NULL ? good_ground_z(g, x, y) : good_plane_z(plane, x, y);
 }
 
 static float ground_mean(const good_ground_state_t *g, const float plane[3], float x, float y, float r)
 {
-    return g != NULL ? good_ground_mean_z(g, x, y, r) : plane[0] + plane[1] * x + plane[2] * y;
+    return g != NULL ? good_ground_mean_z(g, x, y, r) : good_plane_z(plane, x, y);
 }
 
 good_status_t good_add_collect(good_add_state_t *st, const good_add_camera_t *cam, const good_box2d_t *boxes,
@@ -178,36 +178,26 @@ good_status_t good_add_collect(good_add_state_t *st, const good_add_camera_t *ca
 /* camera centre C and the ray A^-1 (u, v, 1) of M = [A | m] (double: A can be badly scaled) */
 static bool camera_ray(const float *M, float u, float v, double C[3], double d[3])
 {
-    const double a = (double)M[0], b = (double)M[1], c = (double)M[2], e = (double)M[4], f = (double)M[5],
-                 g = (double)M[6], h = (double)M[8], k = (double)M[9], l = (double)M[10];
-    const double det = a * (f * l - g * k) - b * (e * l - g * h) + c * (e * k - f * h);
+    const double A[9] = {(double)M[0], (double)M[1], (double)M[2], (double)M[4], (double)M[5],
+                         (double)M[6], (double)M[8], (double)M[9], (double)M[10]};
     double inv[9];
     const double m[3] = {(double)M[3], (double)M[7], (double)M[11]};
     const double pix[3] = {(double)u, (double)v, 1.0};
+    const bool ok = good_mat3_inv_d(A, inv) == GOOD_OK;
     int r;
-    if (!(fabs(det) > 1e-12)) {
-        return false;
+    if (ok) {
+        for (r = 0; r < 3; r++) {
+            C[r] = -(inv[3 * r] * m[0] + inv[3 * r + 1] * m[1] + inv[3 * r + 2] * m[2]);
+            d[r] = inv[3 * r] * pix[0] + inv[3 * r + 1] * pix[1] + inv[3 * r + 2] * pix[2];
+        }
+        /* the ray must go to the front of the camera: w = M row 3 . (C + t d) grows with t */
+        if (A[6] * d[0] + A[7] * d[1] + A[8] * d[2] < 0.0) {
+            d[0] = -d[0];
+            d[1] = -d[1];
+            d[2] = -d[2];
+        }
     }
-    inv[0] = (f * l - g * k) / det;
-    inv[1] = (c * k - b * l) / det;
-    inv[2] = (b * g - c * f) / det;
-    inv[3] = (g * h - e * l) / det;
-    inv[4] = (a * l - c * h) / det;
-    inv[5] = (c * e - a * g) / det;
-    inv[6] = (e * k - f * h) / det;
-    inv[7] = (b * h - a * k) / det;
-    inv[8] = (a * f - b * e) / det;
-    for (r = 0; r < 3; r++) {
-        C[r] = -(inv[3 * r] * m[0] + inv[3 * r + 1] * m[1] + inv[3 * r + 2] * m[2]);
-        d[r] = inv[3 * r] * pix[0] + inv[3 * r + 1] * pix[1] + inv[3 * r + 2] * pix[2];
-    }
-    /* the ray must go to the front of the camera: w = M row 3 . (C + t d) grows with t */
-    if (h * d[0] + k * d[1] + l * d[2] < 0.0) {
-        d[0] = -d[0];
-        d[1] = -d[1];
-        d[2] = -d[2];
-    }
-    return true;
+    return ok;
 }
 
 /* non-ground points of one candidate inside the cuboid at (x, y, z) */
@@ -223,17 +213,166 @@ static uint16_t count_inside(const float *pts, uint16_t n, float x, float y, flo
     return cnt;
 }
 
+/* One candidate's cuboid while it is built: the ground hit of its bottom ray, then the placed box. */
+typedef struct add_fit {
+    double C[3];      /* camera centre (m) */
+    float gx;         /* ground hit of the ray through the middle of the bottom edge (m) */
+    float gy;
+    float rx;         /* horizontal unit direction camera -> hit */
+    float ry;
+    float hl;         /* half length, width, height of the prior (m) */
+    float hw;
+    float hh;
+    float yaw;        /* fitted yaw (rad) */
+    float c_yaw;      /* its cosine and sine */
+    float s_yaw;
+    float cx;         /* centre (m) */
+    float cy;
+    float cz;
+} add_fit_t;
+
+/* The ray through the middle of b2's bottom edge meets the ground (the plane, then the grid followed for
+ * up to 4 steps). GOOD_ERR_RANGE: no ray (singular camera); GOOD_NOTE_REJECTED: at or above the horizon,
+ * behind, or farther than max_range_m. */
+static good_status_t ground_hit(const good_add_config_t *cfg, const good_add_camera_t *cam, const good_box2d_t *b2,
+                                const good_ground_state_t *ground, const float plane[3], add_fit_t *fit)
+{
+    good_status_t st = GOOD_NOTE_REJECTED;
+    double d[3];
+    double t;
+    float rn;
+    int it;
+    if (!camera_ray(cam->M, 0.5f * (b2->u_min + b2->u_max), b2->v_max, fit->C, d)) {
+        st = GOOD_ERR_RANGE;
+    } else if (d[2] < -1e-9) { /* below the horizon */
+        t = ((double)ground_z(NULL, plane, (float)fit->C[0], (float)fit->C[1]) - fit->C[2]) / d[2];
+        for (it = 0; it < 4 && ground != NULL && t > 0.0; it++) { /* follow the grid's ground */
+            const double zg = (double)good_ground_z(ground, (float)(fit->C[0] + t * d[0]), (float)(fit->C[1] + t * d[1]));
+            t = (zg - fit->C[2]) / d[2];
+        }
+        fit->gx = (float)(fit->C[0] + t * d[0]);
+        fit->gy = (float)(fit->C[1] + t * d[1]);
+        fit->rx = fit->gx - (float)fit->C[0];
+        fit->ry = fit->gy - (float)fit->C[1];
+        rn = sqrtf(fit->rx * fit->rx + fit->ry * fit->ry);
+        if ((t > 0.0) && (rn > 0.1f && rn <= cfg->max_range_m) && isfinite(fit->gx) && isfinite(fit->gy)) {
+            fit->rx /= rn;
+            fit->ry /= rn;
+            st = GOOD_OK;
+        }
+    } else {
+        /* at or above the horizon */
+    }
+    return st;
+}
+
+/* The yaw whose cuboid (pushed back along the ray by its half extent, on the ground) projects closest to
+ * b2 (IoU) among n_yaw samples over [0, pi); then the cuboid placed at that yaw. Returns the best IoU. */
+static float fit_yaw(const good_add_config_t *cfg, const good_add_camera_t *cam, const good_box2d_t *b2,
+                     const float prior[3], const good_ground_state_t *ground, const float plane[3], add_fit_t *fit)
+{
+    float best_iou = -1.0f;
+    float best_yaw = 0.0f;
+    uint16_t k;
+    for (k = 0; k < cfg->n_yaw; k++) {
+        const float yaw = (float)k * GOOD_PI_F / (float)cfg->n_yaw;
+        const float rel = yaw - atan2f(fit->ry, fit->rx);
+        const float push = fit->hl * fabsf(cosf(rel)) + fit->hw * fabsf(sinf(rel));
+        good_box3d_t c;
+        good_box2d_t r;
+        uint32_t fl = 0;
+        float iou = 0.0f;
+        c.center[0] = fit->gx + push * fit->rx;
+        c.center[1] = fit->gy + push * fit->ry;
+        c.center[2] = ground_z(ground, plane, c.center[0], c.center[1]) + fit->hh;
+        c.size_m[0] = prior[0];
+        c.size_m[1] = prior[1];
+        c.size_m[2] = prior[2];
+        c.yaw = yaw;
+        c.score = 0.0f;
+        c.class_id = b2->class_id;
+        if (good_project_box3d(cam->M, cam->w_near_m, &c, cam->width_px, cam->height_px, &r, &fl) >= 0 &&
+            (fl & GOOD_PROJ_IN_IMAGE) != 0u && good_iou_2d(&r, b2, &iou) >= 0 && iou > best_iou) {
+            best_iou = iou;
+            best_yaw = yaw;
+        }
+    }
+    {
+        const float rel = best_yaw - atan2f(fit->ry, fit->rx);
+        const float push = fit->hl * fabsf(cosf(rel)) + fit->hw * fabsf(sinf(rel));
+        fit->cx = fit->gx + push * fit->rx;
+        fit->cy = fit->gy + push * fit->ry;
+        fit->cz = ground_z(ground, plane, fit->cx, fit->cy) + fit->hh;
+    }
+    fit->yaw = best_yaw;
+    fit->c_yaw = cosf(best_yaw);
+    fit->s_yaw = sinf(best_yaw);
+    return best_iou;
+}
+
+/* The depth sweep along the ray over the n frustum points pts (Algorithm 1, or both ways); moves the
+ * cuboid to the best depth, on the mean ground there. */
+static void sweep(const good_add_config_t *cfg, const float *pts, uint16_t n, const good_ground_state_t *ground,
+                  const float plane[3], add_fit_t *fit, good_add_info_t *info)
+{
+    const int N = (int)cfg->n_steps;
+    int i, best_i = 0;
+    uint16_t best = count_inside(pts, n, fit->cx, fit->cy, fit->cz, fit->c_yaw, fit->s_yaw, fit->hl, fit->hw, fit->hh);
+    const uint16_t c0 = best;
+    bool moved = false;
+    if (cfg->mode == GOOD_ADD_PAPER) {
+        uint16_t prev = c0;
+        for (i = 1; i <= N; i++) {
+            const float x = fit->cx + (float)i * cfg->step_m * fit->rx, y = fit->cy + (float)i * cfg->step_m * fit->ry;
+            const uint16_t ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + fit->hh, fit->c_yaw,
+                                             fit->s_yaw, fit->hl, fit->hw, fit->hh);
+            if (ci < prev) { /* the first drop: one step back */
+                best_i = i - 1;
+                best = prev;
+                moved = true;
+                break;
+            }
+            prev = ci;
+        }
+    } else {
+        for (i = -N; i <= N; i++) {
+            const float x = fit->cx + (float)i * cfg->step_m * fit->rx, y = fit->cy + (float)i * cfg->step_m * fit->ry;
+            uint16_t ci;
+            if (i == 0 || info->depth0_m + (float)i * cfg->step_m < 0.5f) {
+                continue;
+            }
+            ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + fit->hh, fit->c_yaw, fit->s_yaw, fit->hl,
+                              fit->hw, fit->hh);
+            if (ci > best || (ci == best && ci > 0u && i > best_i)) {
+                /* ties: the farthest, as Algorithm 1 walks to the end of a plateau
+                 * (the LiDAR sees the near faces) */
+                best = ci;
+                best_i = i;
+            }
+        }
+        moved = best > 0u;
+    }
+    if (moved) {
+        fit->cx += (float)best_i * cfg->step_m * fit->rx;
+        fit->cy += (float)best_i * cfg->step_m * fit->ry;
+        fit->cz = ground_mean(ground, plane, fit->cx, fit->cy, cfg->ground_radius_m) + fit->hh;
+        info->swept = true;
+        info->depth_m = info->depth0_m + (float)best_i * cfg->step_m;
+    }
+    info->best_count = best;
+}
+
 good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_add_camera_t *cam,
                              const good_ground_state_t *ground, const float plane[3], good_box3d_t *box,
                              good_add_info_t *info)
 {
     const good_add_config_t *cfg;
     const good_box2d_t *b2;
-    const float *prior, *pts;
-    double C[3], d[3], t;
-    float gx, gy, rx, ry, rn, best_iou = -1.0f, best_yaw = 0.0f, cx, cy, cz, hl, hw, hh, c_yaw, s_yaw;
-    uint16_t n, k;
-    int it;
+    const float *prior;
+    add_fit_t fit;
+    good_status_t rs;
+    float best_iou;
+    uint16_t n;
     GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL && cam != NULL && box != NULL && info != NULL &&
                               plane != NULL && j < st->n_cand,
                           GOOD_ERR_INVAL);
@@ -248,133 +387,41 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
     if (!(prior[0] > 0.0f) || !(b2->u_max > b2->u_min && b2->v_max > b2->v_min)) {
         return GOOD_ERR_RANGE;
     }
-    /* the ray through the middle of the bottom edge meets the ground */
-    if (!camera_ray(cam->M, 0.5f * (b2->u_min + b2->u_max), b2->v_max, C, d)) {
-        return GOOD_ERR_RANGE;
+    rs = ground_hit(cfg, cam, b2, ground, plane, &fit); /* the bottom ray meets the ground */
+    if (rs == GOOD_ERR_RANGE) {
+        return rs;
     }
     info->outcome = GOOD_ADD_HORIZON;
-    if (!(d[2] < -1e-9)) {
-        return GOOD_NOTE_REJECTED; /* at or above the horizon */
+    if (rs != GOOD_OK) {
+        return rs;
     }
-    t = ((double)ground_z(NULL, plane, (float)C[0], (float)C[1]) - C[2]) / d[2];
-    for (it = 0; it < 4 && ground != NULL && t > 0.0; it++) { /* follow the grid's ground */
-        const double zg = (double)good_ground_z(ground, (float)(C[0] + t * d[0]), (float)(C[1] + t * d[1]));
-        t = (zg - C[2]) / d[2];
-    }
-    gx = (float)(C[0] + t * d[0]);
-    gy = (float)(C[1] + t * d[1]);
-    rx = gx - (float)C[0];
-    ry = gy - (float)C[1];
-    rn = sqrtf(rx * rx + ry * ry);
-    if (!(t > 0.0) || !(rn > 0.1f && rn <= cfg->max_range_m) || !isfinite(gx) || !isfinite(gy)) {
-        return GOOD_NOTE_REJECTED;
-    }
-    rx /= rn;
-    ry /= rn;
     /* yaw that fits the box best; the cuboid's near side touches the ground hit */
-    hl = 0.5f * prior[0];
-    hw = 0.5f * prior[1];
-    hh = 0.5f * prior[2];
-    for (k = 0; k < cfg->n_yaw; k++) {
-        const float yaw = (float)k * GOOD_PI_F / (float)cfg->n_yaw;
-        const float rel = yaw - atan2f(ry, rx);
-        const float push = hl * fabsf(cosf(rel)) + hw * fabsf(sinf(rel));
-        good_box3d_t c;
-        good_box2d_t r;
-        uint32_t fl = 0;
-        float iou = 0.0f;
-        c.center[0] = gx + push * rx;
-        c.center[1] = gy + push * ry;
-        c.center[2] = ground_z(ground, plane, c.center[0], c.center[1]) + hh;
-        c.size_m[0] = prior[0];
-        c.size_m[1] = prior[1];
-        c.size_m[2] = prior[2];
-        c.yaw = yaw;
-        c.score = 0.0f;
-        c.class_id = b2->class_id;
-        if (good_project_box3d(cam->M, cam->w_near_m, &c, cam->width_px, cam->height_px, &r, &fl) >= 0 &&
-            (fl & GOOD_PROJ_IN_IMAGE) != 0u && good_iou_2d(&r, b2, &iou) >= 0 && iou > best_iou) {
-            best_iou = iou;
-            best_yaw = yaw;
-        }
-    }
-    {
-        const float rel = best_yaw - atan2f(ry, rx);
-        const float push = hl * fabsf(cosf(rel)) + hw * fabsf(sinf(rel));
-        cx = gx + push * rx;
-        cy = gy + push * ry;
-        cz = ground_z(ground, plane, cx, cy) + hh;
-    }
+    fit.hl = 0.5f * prior[0];
+    fit.hw = 0.5f * prior[1];
+    fit.hh = 0.5f * prior[2];
+    best_iou = fit_yaw(cfg, cam, b2, prior, ground, plane, &fit);
     info->fit_iou = best_iou > 0.0f ? best_iou : 0.0f;
-    info->depth0_m = info->depth_m = sqrtf((cx - (float)C[0]) * (cx - (float)C[0]) + (cy - (float)C[1]) * (cy - (float)C[1]));
-    c_yaw = cosf(best_yaw);
-    s_yaw = sinf(best_yaw);
+    info->depth0_m = info->depth_m = sqrtf((fit.cx - (float)fit.C[0]) * (fit.cx - (float)fit.C[0]) +
+                                           (fit.cy - (float)fit.C[1]) * (fit.cy - (float)fit.C[1]));
     n = st->n_pts[j];
-    pts = st->pts + j * (size_t)cfg->max_points * 3u;
     info->n_points = n;
     box->size_m[0] = prior[0];
     box->size_m[1] = prior[1];
     box->size_m[2] = prior[2];
-    box->yaw = good_wrap_pi(best_yaw);
+    box->yaw = good_wrap_pi(fit.yaw);
     box->score = b2->score;
     box->class_id = b2->class_id;
     if (n < cfg->min_points || n == 0u) {
-        box->center[0] = cx;
-        box->center[1] = cy;
-        box->center[2] = cz;
+        box->center[0] = fit.cx;
+        box->center[1] = fit.cy;
+        box->center[2] = fit.cz;
         info->outcome = cfg->camera_only ? GOOD_ADD_OK : GOOD_ADD_NO_POINTS;
         return cfg->camera_only ? GOOD_OK : GOOD_NOTE_REJECTED;
     }
-    /* the depth sweep along the ray (Algorithm 1, or both ways) */
-    {
-        const int N = (int)cfg->n_steps;
-        int i, best_i = 0;
-        uint16_t best = count_inside(pts, n, cx, cy, cz, c_yaw, s_yaw, hl, hw, hh);
-        const uint16_t c0 = best;
-        bool moved = false;
-        if (cfg->mode == GOOD_ADD_PAPER) {
-            uint16_t prev = c0;
-            for (i = 1; i <= N; i++) {
-                const float x = cx + (float)i * cfg->step_m * rx, y = cy + (float)i * cfg->step_m * ry;
-                const uint16_t ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + hh, c_yaw, s_yaw,
-                                                 hl, hw, hh);
-                if (ci < prev) { /* the first drop: one step back */
-                    best_i = i - 1;
-                    best = prev;
-                    moved = true;
-                    break;
-                }
-                prev = ci;
-            }
-        } else {
-            for (i = -N; i <= N; i++) {
-                const float x = cx + (float)i * cfg->step_m * rx, y = cy + (float)i * cfg->step_m * ry;
-                uint16_t ci;
-                if (i == 0 || info->depth0_m + (float)i * cfg->step_m < 0.5f) {
-                    continue;
-                }
-                ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + hh, c_yaw, s_yaw, hl, hw, hh);
-                if (ci > best || (ci == best && ci > 0u && i > best_i)) {
-                    /* ties: the farthest, as Algorithm 1 walks to the end of a plateau
-                     * (the LiDAR sees the near faces) */
-                    best = ci;
-                    best_i = i;
-                }
-            }
-            moved = best > 0u;
-        }
-        if (moved) {
-            cx += (float)best_i * cfg->step_m * rx;
-            cy += (float)best_i * cfg->step_m * ry;
-            cz = ground_mean(ground, plane, cx, cy, cfg->ground_radius_m) + hh;
-            info->swept = true;
-            info->depth_m = info->depth0_m + (float)best_i * cfg->step_m;
-        }
-        info->best_count = best;
-    }
-    box->center[0] = cx;
-    box->center[1] = cy;
-    box->center[2] = cz;
+    sweep(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, ground, plane, &fit, info); /* Algorithm 1 */
+    box->center[0] = fit.cx;
+    box->center[1] = fit.cy;
+    box->center[2] = fit.cz;
     info->outcome = GOOD_ADD_OK;
     return GOOD_OK;
 }
