@@ -42,28 +42,20 @@ static void compose(const double *A, const double *B, double *C)
     }
 }
 
-/* inverse of a rigid-ish 3x4 (general 3x3 inverse, not only a rotation) */
-static void invert(const double *T, double *I)
+/* inverse of a rigid-ish 3x4: the core's general 3x3 inverse (not only a rotation), then -R^-1 t */
+static int invert(const double *T, double *I)
 {
-    const double a = T[0], b = T[1], c = T[2], d = T[4], e = T[5], f = T[6], g = T[8], h = T[9], k = T[10];
-    const double det = a * (e * k - f * h) - b * (d * k - f * g) + c * (d * h - e * g);
+    const double A[9] = {T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]};
     double R[9];
     int r;
-    R[0] = (e * k - f * h) / det;
-    R[1] = (c * h - b * k) / det;
-    R[2] = (b * f - c * e) / det;
-    R[3] = (f * g - d * k) / det;
-    R[4] = (a * k - c * g) / det;
-    R[5] = (c * d - a * f) / det;
-    R[6] = (d * h - e * g) / det;
-    R[7] = (b * g - a * h) / det;
-    R[8] = (a * e - b * d) / det;
+    if (good_mat3_inv_d(A, R) != GOOD_OK) return -1;
     for (r = 0; r < 3; r++) {
         I[4 * r + 0] = R[3 * r + 0];
         I[4 * r + 1] = R[3 * r + 1];
         I[4 * r + 2] = R[3 * r + 2];
         I[4 * r + 3] = -(R[3 * r + 0] * T[3] + R[3 * r + 1] * T[7] + R[3 * r + 2] * T[11]);
     }
+    return 0;
 }
 
 int kitti_read_calib(const char *path, kitti_calib_t *c)
@@ -87,7 +79,10 @@ int kitti_read_calib(const char *path, kitti_calib_t *c)
     R0[4] = c->R0[3], R0[5] = c->R0[4], R0[6] = c->R0[5];
     R0[8] = c->R0[6], R0[9] = c->R0[7], R0[10] = c->R0[8];
     compose(R0, c->Tr, c->T_cam_lidar);
-    invert(c->T_cam_lidar, c->T_lidar_cam);
+    if (invert(c->T_cam_lidar, c->T_lidar_cam) != 0) {
+        fprintf(stderr, "%s: R0_rect * Tr_velo_to_cam is singular\n", path);
+        return -1;
+    }
     return 0;
 }
 
