@@ -184,8 +184,8 @@ static bool camera_ray(const float *M, float u, float v, double C[3], double d[3
     const double m[3] = {(double)M[3], (double)M[7], (double)M[11]};
     const double pix[3] = {(double)u, (double)v, 1.0};
     const bool ok = good_mat3_inv_d(A, inv) == GOOD_OK;
-    int r;
     if (ok) {
+        int r;
         for (r = 0; r < 3; r++) {
             C[r] = -(inv[3 * r] * m[0] + inv[3 * r + 1] * m[1] + inv[3 * r + 2] * m[2]);
             d[r] = inv[3 * r] * pix[0] + inv[3 * r + 1] * pix[1] + inv[3 * r + 2] * pix[2];

@@ -34,8 +34,8 @@ size_t good_select_top(float *top_score, int16_t *top_idx, size_t n_kept, size_t
 
 void good_select_input_order(int16_t *idx, size_t n)
 {
-    size_t i;
     if (idx != NULL) {
+        size_t i;
         for (i = 1u; i < n; i++) { /* insertion sort: n is a capacity (<= a few hundred) */
             const int16_t v = idx[i];
             size_t p = i;
