@@ -203,21 +203,21 @@ int main(int argc, char **argv)
             }
         }
         while (ready && calib_seq != 0u) {
-            size_t n = 0, nt = 0;
+            size_t n = 0;
             good_fuse_stats_t s;
+            good_fuse_track_result_t res;
             good_lcm_diag_t d;
             const good_object_t *objs = g_fused;
             (void)good_collector_pop(&g_col, wall_us(), &f, &info, &ready);
             if (!ready) break;
-            if (good_fuser_step(&g_fuser, &f, g_fused, GOOD_MAX_OBJECTS, &n, &s) < 0) {
-                n = 0;
+            /* fuse, then track (tracked boxes replace their detections; a tracker error leaves the fused ones) */
+            (void)good_fuser_track_step(&g_fuser, &g_tracker, &f, NULL, g_fused, GOOD_MAX_OBJECTS, g_tracked,
+                                        sizeof g_tracked / sizeof g_tracked[0], &res, &s, NULL);
+            if (res.fuse_status < 0) {
                 memset(&s, 0, sizeof s);
             }
-            if (good_track_step(&g_tracker, f.t_us, g_fused, n, NULL, g_tracked,
-                                sizeof g_tracked / sizeof g_tracked[0], &nt, NULL) >= 0) {
-                objs = g_tracked;
-                n = nt;
-            }
+            objs = res.objs;
+            n = res.n_objs;
             if (last_sweep >= 0 && info.sweep_id > last_sweep + 1) {
                 gaps += (uint64_t)(info.sweep_id - last_sweep - 1);
             }

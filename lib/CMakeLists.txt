@@ -42,8 +42,9 @@ if(NOT GOOD_MINIMAL)
   good_stage(add SOURCES add/add.c DEPS good::ccd)
   target_link_libraries(good_add PUBLIC good_ground)
   good_stage(pipeline SOURCES pipeline/pipeline.c pipeline/ingest.c pipeline/associate.c pipeline/refined.c
-             pipeline/kod.c pipeline/add_stage.c DEPS good_match good_refine good_add good_ground)
-  target_link_libraries(good_pipeline PUBLIC good_match good_refine good_add good_ground)
+             pipeline/kod.c pipeline/add_stage.c pipeline/fuse_track.c
+             DEPS good_match good_refine good_add good_ground good_track)
+  target_link_libraries(good_pipeline PUBLIC good_match good_refine good_add good_ground good_track)
   if(GOOD_WITH_LCM)
     # LCM in and out (Linux, optional): .lcm types, frame assembly, the LCM binding
     add_subdirectory(io_lcm)

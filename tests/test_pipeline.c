@@ -156,6 +156,78 @@ static void test_pipeline_match_refine_keep_delete(void **state)
     assert_int_equal(s.drop_2d_camera, 1);
 }
 
+/* good_fuser_track_step is good_fuser_step then good_track_step, with the tracked boxes as the output: the
+ * same objects as the two steps called by hand, over frames, with and without a tracker; notes pass on. */
+static void test_pipeline_fuse_track_step_is_the_two_steps(void **state)
+{
+    static good_track_state_t trk_hand, trk_glue;
+    static good_track_config_t tcfg;
+    static good_object_t fused_hand[8], fused_glue[8], out_hand[GOOD_MAX_TRACKS + 8], out_glue[GOOD_MAX_TRACKS + 8];
+    good_box3d_t b3[3];
+    good_box2d_t b2[1];
+    good_frame_t fr;
+    good_fuse_stats_t s_hand, s_glue;
+    good_track_stats_t t_hand, t_glue;
+    good_fuse_track_result_t res;
+    size_t n_hand, n_out_hand;
+    int k;
+    (void)state;
+    good_track_config_default(&tcfg);
+    assert_int_equal(good_track_init(&trk_hand, &tcfg), GOOD_OK);
+    assert_int_equal(good_track_init(&trk_glue, &tcfg), GOOD_OK);
+    for (k = 0; k < 4; k++) {
+        b3[0] = car(15.0f + 0.5f * (float)k, 1, 8.0f);
+        b3[1] = car(25, -3, -1.0f);
+        b3[2] = car(-20, 0, -1.0f);
+        b2[0] = seen(0, &b3[0]);
+        memset(&fr, 0, sizeof fr);
+        fr.t_us = 100000 * (int64_t)k;
+        fr.boxes3d = b3;
+        fr.n_boxes3d = 3;
+        fr.cam[0].boxes = b2;
+        fr.cam[0].n_boxes = 1;
+        fr.cam[0].present = fr.cam[1].present = true;
+        /* by hand */
+        assert_true(good_fuser_step(&g_fuser, &fr, fused_hand, 8, &n_hand, &s_hand) >= 0);
+        assert_true(good_track_step(&trk_hand, fr.t_us, fused_hand, n_hand, NULL, out_hand,
+                                    sizeof out_hand / sizeof out_hand[0], &n_out_hand, &t_hand) >= 0);
+        /* the glue */
+        assert_true(good_fuser_track_step(&g_fuser, &trk_glue, &fr, NULL, fused_glue, 8, out_glue,
+                                          sizeof out_glue / sizeof out_glue[0], &res, &s_glue, &t_glue) >= 0);
+        assert_true(res.tracked);
+        assert_ptr_equal(res.objs, out_glue);
+        assert_int_equal(res.n_fused, n_hand);
+        assert_int_equal(res.n_objs, n_out_hand);
+        assert_memory_equal(fused_glue, fused_hand, n_hand * sizeof fused_hand[0]);
+        assert_memory_equal(out_glue, out_hand, n_out_hand * sizeof out_hand[0]);
+        assert_int_equal(t_glue.n_in, t_hand.n_in);
+        assert_int_equal(s_glue.n_out, s_hand.n_out);
+        assert_int_equal(res.t_track_us, 0); /* no clock in this config */
+    }
+    /* no tracker: the fused objects are the output, the tracker's counters zero */
+    assert_int_equal(good_fuser_track_step(&g_fuser, NULL, &fr, NULL, fused_glue, 8, NULL, 0, &res, &s_glue, &t_glue),
+                     GOOD_OK);
+    assert_false(res.tracked);
+    assert_ptr_equal(res.objs, fused_glue);
+    assert_int_equal(res.n_objs, res.n_fused);
+    assert_int_equal(res.n_objs, s_glue.n_out);
+    assert_int_equal(t_glue.n_in, 0);
+    /* the fuser's note comes first: an output capacity of 1 truncates (2 objects) */
+    assert_int_equal(good_fuser_track_step(&g_fuser, &trk_glue, &fr, NULL, fused_glue, 1, out_glue,
+                                           sizeof out_glue / sizeof out_glue[0], &res, &s_glue, &t_glue),
+                     GOOD_NOTE_TRUNCATED);
+    assert_int_equal(res.fuse_status, GOOD_NOTE_TRUNCATED);
+    assert_int_equal(res.n_fused, 1);
+    assert_true(res.tracked);
+    /* then the tracker's: no room for its output */
+    assert_int_equal(good_fuser_track_step(&g_fuser, &trk_glue, &fr, NULL, fused_glue, 8, out_glue, 0, &res,
+                                           &s_glue, &t_glue),
+                     GOOD_NOTE_TRUNCATED);
+    assert_int_equal(res.fuse_status, GOOD_OK);
+    assert_int_equal(res.track_status, GOOD_NOTE_TRUNCATED);
+    assert_int_equal(res.n_objs, 0);
+}
+
 /* A car 30 degrees to the left is in both cameras' views: matched once. */
 static void test_pipeline_two_cameras_match_once(void **state)
 {
@@ -494,6 +566,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pipeline_empty_frame_is_fine),
         cmocka_unit_test(test_pipeline_match_refine_keep_delete),
+        cmocka_unit_test(test_pipeline_fuse_track_step_is_the_two_steps),
         cmocka_unit_test(test_pipeline_two_cameras_match_once),
         cmocka_unit_test(test_pipeline_bad_input_is_counted),
         cmocka_unit_test(test_pipeline_bad_calibration_rejected),

@@ -25,6 +25,7 @@
 #include "good/good_ground.h"
 #include "good/good_match.h"
 #include "good/good_refine.h"
+#include "good/good_track.h"
 #include "good/good_types.h"
 
 #ifdef __cplusplus
@@ -203,6 +204,40 @@ void good_fuser_deinit(good_fuser_t *f);
  */
 good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_object_t *out, size_t out_cap,
                               size_t *n_out, good_fuse_stats_t *stats);
+
+/** What good_fuser_track_step made of one frame. */
+typedef struct good_fuse_track_result {
+    const good_object_t *objs; /**< the frame's final objects: `tracked` when the tracker ran, else `fused` */
+    size_t n_objs;             /**< their number */
+    size_t n_fused;            /**< the fuser's objects (in `fused`), the tracker's input */
+    good_status_t fuse_status; /**< good_fuser_step's status (< 0: nothing fused, the tracker not stepped) */
+    good_status_t track_status; /**< good_track_step's status; GOOD_OK when it did not run */
+    bool tracked;              /**< the tracker ran and succeeded: objs are its output */
+    int64_t t_track_us;        /**< the tracker's time by the fuser's clock_us (0 without a clock) */
+} good_fuse_track_result_t;
+
+/**
+ * @brief One frame through the fuser, then (tracker not NULL) the tracker, whose boxes replace their
+ *        detections: the glue every application runs (good-kitti, good-replay, good-node, the soak, the
+ *        fuzzer), in one place. No heap, no I/O.
+ *
+ * A fuser error leaves nothing for the frame (n_objs 0) and does not step the tracker. A tracker error
+ * leaves the fused objects as the frame's output (the detections are not lost) and is returned.
+ * @param[in,out] f        initialised fuser
+ * @param[in,out] tracker  initialised tracker, or NULL for none
+ * @param[in] in           the frame (its t_us is the tracker's time)
+ * @param[in] T_fixed_lidar the sensor's pose in a fixed frame for the tracker, or NULL (sensor frame)
+ * @param[out] fused,fused_cap       the fuser's objects
+ * @param[out] tracked,tracked_cap   the tracker's objects (unused when tracker is NULL)
+ * @param[out] res         what became of the frame
+ * @param[out] fstats,tstats optional counters of each (NULL: none; tstats zeroed when the tracker did not run)
+ * @return the first error (fuser, then tracker), else the fuser's note, else the tracker's; GOOD_ERR_INVAL
+ *         for a NULL f, in or res.
+ */
+good_status_t good_fuser_track_step(good_fuser_t *f, good_track_state_t *tracker, const good_frame_t *in,
+                                    const good_pose3_t *T_fixed_lidar, good_object_t *fused, size_t fused_cap,
+                                    good_object_t *tracked, size_t tracked_cap, good_fuse_track_result_t *res,
+                                    good_fuse_stats_t *fstats, good_track_stats_t *tstats);
 
 /** @brief The 3x4 matrix taking LiDAR points to pixels: P * [R | t]. */
 void good_camera_matrix(const good_camera_t *cam, float M_img_lidar[12]);

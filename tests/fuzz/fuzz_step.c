@@ -175,21 +175,28 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
         fr.points = npts > 0u ? g_pts : NULL;
         fr.n_points = npts;
 
-        st = good_fuser_step(&g_fuser, &fr, g_out, GOOD_MAX_OBJECTS, &n_out, &s);
-        FZ_CHECK(st == GOOD_OK || st == GOOD_NOTE_TRUNCATED);
-        FZ_CHECK(n_out <= GOOD_MAX_OBJECTS);
-        /* boxes of a camera that did not deliver are counted in (drop_2d_camera) */
-        check_stats(&s, n_out, n3, m2);
-        check_objects(g_out, n_out, n3, m2, false);
-        if (track) {
+        {
+            /* the glue every application runs: fuse, then (track) the tracker */
+            good_fuse_track_result_t res;
             good_track_stats_t ts;
-            size_t tn = 0;
-            st = good_track_step(&g_trk, t_us, g_out, n_out, NULL, g_tout, GOOD_MAX_OBJECTS + GOOD_MAX_TRACKS, &tn,
-                                 &ts);
-            FZ_CHECK(st == GOOD_OK || st == GOOD_NOTE_TRUNCATED);
-            FZ_CHECK(ts.n_in == n_out);
-            FZ_CHECK(good_track_stats_consistent(&ts, tn)); /* good_track.h's identity (tested in test_track) */
-            check_objects(g_tout, tn, n3, m2, true);
+            st = good_fuser_track_step(&g_fuser, track ? &g_trk : NULL, &fr, NULL, g_out, GOOD_MAX_OBJECTS, g_tout,
+                                       GOOD_MAX_OBJECTS + GOOD_MAX_TRACKS, &res, &s, &ts);
+            FZ_CHECK(st >= 0);
+            FZ_CHECK(res.fuse_status == GOOD_OK || res.fuse_status == GOOD_NOTE_TRUNCATED);
+            n_out = res.n_fused;
+            FZ_CHECK(n_out <= GOOD_MAX_OBJECTS);
+            /* boxes of a camera that did not deliver are counted in (drop_2d_camera) */
+            check_stats(&s, n_out, n3, m2);
+            check_objects(g_out, n_out, n3, m2, false);
+            if (track) {
+                FZ_CHECK(res.tracked && res.objs == g_tout);
+                FZ_CHECK(res.track_status == GOOD_OK || res.track_status == GOOD_NOTE_TRUNCATED);
+                FZ_CHECK(ts.n_in == n_out);
+                FZ_CHECK(good_track_stats_consistent(&ts, res.n_objs)); /* good_track.h's identity (test_track) */
+                check_objects(g_tout, res.n_objs, n3, m2, true);
+            } else {
+                FZ_CHECK(!res.tracked && res.objs == g_out && res.n_objs == n_out);
+            }
         }
     }
     good_fuser_deinit(&g_fuser);

@@ -260,16 +260,15 @@ int main(int argc, char **argv)
             }
         }
         t0 = tool_clock_us(NULL);
-        st = good_fuser_step(&fuser, &fr, fused, GOOD_MAX_OBJECTS, &no, &s);
-        if (st >= 0 && opt.track) {
+        {
             /* the tracker after the fuser: tracked boxes replace their detections */
+            good_fuse_track_result_t res;
             good_track_stats_t ts;
-            size_t nt = 0;
-            st = good_track_step(&tracker, fr.t_us, fused, no, NULL, tracked,
-                                 sizeof tracked / sizeof tracked[0], &nt, &ts);
-            if (st >= 0) {
-                objs = tracked;
-                no = nt;
+            st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, NULL, fused, GOOD_MAX_OBJECTS,
+                                       tracked, sizeof tracked / sizeof tracked[0], &res, &s, &ts);
+            objs = res.objs;
+            no = res.n_objs;
+            if (res.tracked) {
                 ts_tot.n_in += ts.n_in;
                 ts_tot.drop_invalid += ts.drop_invalid;
                 ts_tot.drop_class += ts.drop_class;

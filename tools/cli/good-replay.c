@@ -131,6 +131,8 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     static good_object_t tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
     const good_object_t *objs = fused;
     good_fuse_stats_t s;
+    good_fuse_track_result_t res;
+    good_track_stats_t tst;
     good_lcm_diag_t d;
     const void *data;
     size_t n = 0, len;
@@ -147,26 +149,20 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     if (r->check) {
         good_heap_guard_begin();
     }
-    st = good_fuser_step(&r->fuser, f, fused, GOOD_MAX_OBJECTS, &n, &s);
-    t1 = tool_clock_us(NULL);
+    /* fuse, then the tracker (tracked boxes replace their detections) */
+    (void)good_fuser_track_step(&r->fuser, r->opt.track ? &r->tracker : NULL, f, NULL, fused, GOOD_MAX_OBJECTS,
+                                tracked, sizeof tracked / sizeof tracked[0], &res, &s, &tst);
+    st = res.fuse_status;
+    objs = res.objs;
+    n = res.n_objs;
+    t1 = tool_clock_us(NULL) - res.t_track_us; /* the tracker's time by the fuser's clock (set below) */
     if (st < 0) {
         r->fuse_errors++;
-        n = 0;
         memset(&s, 0, sizeof s);
     }
-    /* ---- post-fuser steps: the tracker (tracked boxes replace their detections); CAN output goes here ---- */
-    if (st >= 0 && r->opt.track) {
-        size_t nt = 0;
-        good_track_stats_t tst;
-        if (good_track_step(&r->tracker, f->t_us, fused, n, NULL, tracked, sizeof tracked / sizeof tracked[0], &nt,
-                            &tst) >= 0) {
-            if (r->check && (tst.n_in != n || !good_track_stats_consistent(&tst, nt))) {
-                fprintf(stderr, "good-replay: check: frame %lld: tracker accounting broken\n", (long long)f->t_us);
-                r->check_failures++;
-            }
-            objs = tracked;
-            n = nt;
-        }
+    if (r->check && res.tracked && (tst.n_in != res.n_fused || !good_track_stats_consistent(&tst, n))) {
+        fprintf(stderr, "good-replay: check: frame %lld: tracker accounting broken\n", (long long)f->t_us);
+        r->check_failures++;
     }
     if (r->check) {
         const good_heap_counts_t hc = good_heap_guard_end();
@@ -188,6 +184,9 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
     d.t_us = f->t_us;
     d.sweep_id = info->sweep_id;
     d.info = info;
+    if (!r->timings) { /* the fuser's clock runs for the time split below; the log stays deterministic */
+        s.t_ground_us = s.t_match_us = s.t_refine_us = s.t_add_us = s.t_total_us = 0;
+    }
     d.stats = &s;
     d.n_points = (uint32_t)f->n_points;
     d.rx_gaps = -1;
@@ -337,8 +336,10 @@ int main(int argc, char **argv)
         usage();
         return 2;
     }
+    /* the fuser's clock always (good_fuser_track_step times the tracker with it); its stage timings reach
+     * the diagnostics only with --timings */
+    r->opt.cfg.clock_us = tool_clock_us;
     if (r->timings) {
-        r->opt.cfg.clock_us = tool_clock_us;
         r->io.clock_us = tool_clock_us;
     }
     r->col_ws = malloc(good_collector_workspace_bytes(&r->ccfg) + 1u);

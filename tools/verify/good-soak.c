@@ -338,7 +338,8 @@ int main(int argc, char **argv)
                 good_frame_t fr;
                 good_fuse_stats_t fs;
                 good_track_stats_t ts;
-                size_t no = 0, nt = 0, k;
+                good_fuse_track_result_t res;
+                size_t no = 0, k;
                 int32_t st32;
                 const int inject = fault != 0 && p == 2 && s == 0 && f == 0;
                 memset(&fr, 0, sizeof fr);
@@ -373,13 +374,10 @@ int main(int argc, char **argv)
                     void *volatile x = malloc(16);
                     free(x);
                 }
-                st = good_fuser_step(&fuser, &fr, fused, GOOD_MAX_OBJECTS, &no, &fs);
-                if (st >= 0 && opt.track) {
-                    st = good_track_step(&tracker, fr.t_us, fused, no, NULL, tracked,
-                                         sizeof tracked / sizeof tracked[0], &nt, &ts);
-                    objs = tracked;
-                    no = nt;
-                }
+                st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, NULL, fused, GOOD_MAX_OBJECTS,
+                                           tracked, sizeof tracked / sizeof tracked[0], &res, &fs, &ts);
+                objs = res.objs;
+                no = res.n_objs;
                 c = good_heap_guard_end();
                 if (worst > 0) {
                     tf = now_s() - tf;
