@@ -18,7 +18,18 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 endif()
 
 option(GOOD_MINIMAL "Only the C99 core that needs no external library (bare metal)" OFF)
-option(GOOD_WITH_LCM "LCM transport (Linux)" ON)
+# LCM is found with pkg-config. Cross-compiling, pkg-config gives the target's lcm.pc only when it is
+# pointed at the target (PKG_CONFIG_LIBDIR or PKG_CONFIG_SYSROOT_DIR, as the presets' toolchain files
+# and SDK environments set it); else it would give the build machine's, so LCM defaults to off.
+set(_good_lcm_default ON)
+if(CMAKE_CROSSCOMPILING AND NOT DEFINED ENV{PKG_CONFIG_LIBDIR} AND NOT DEFINED ENV{PKG_CONFIG_SYSROOT_DIR})
+  set(_good_lcm_default OFF)
+  if(NOT DEFINED GOOD_WITH_LCM)
+    message(STATUS "GOOD_WITH_LCM defaults to OFF: cross-compiling without PKG_CONFIG_LIBDIR or "
+                   "PKG_CONFIG_SYSROOT_DIR, pkg-config would find the build machine's LCM")
+  endif()
+endif()
+option(GOOD_WITH_LCM "LCM transport (Linux)" ${_good_lcm_default})
 option(GOOD_WITH_SOCKETCAN "SocketCAN output (Linux)" ON)
 option(GOOD_BUILD_TESTS "Build the tests" ${GOOD_TOP_LEVEL})
 option(GOOD_BUILD_TOOLS "Build the tools" ${GOOD_TOP_LEVEL})
@@ -27,6 +38,7 @@ option(GOOD_WERROR "Treat warnings as errors" OFF)
 set(GOOD_SANITIZE "" CACHE STRING "Sanitizers, e.g. address;undefined")
 set(GOOD_USER_CONFIG "" CACHE STRING "User capacity header (GOOD_USER_CONFIG)")
 option(GOOD_FUZZ "libFuzzer harnesses (clang; tests/fuzz)" OFF)
+option(GOOD_SHARED "Also build libgood.so (every stage but io_lcm; all code PIC; target good::shared)" OFF)
 
 if(GOOD_MINIMAL)
   set(GOOD_WITH_LCM OFF)
@@ -38,6 +50,14 @@ endif()
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
   set(GOOD_WITH_LCM OFF)
   set(GOOD_WITH_SOCKETCAN OFF)
+endif()
+if(GOOD_SHARED)
+  if(GOOD_MINIMAL)
+    message(FATAL_ERROR "GOOD_SHARED needs the full library: it cannot be combined with GOOD_MINIMAL")
+  endif()
+  # the static libraries' objects go into libgood.so: all PIC (the refine arena's thread-local
+  # pointer then takes a TLS model that works in a shared object)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 include(GoodWarnings)
@@ -68,6 +88,10 @@ function(good_library_defaults tgt)
 endfunction()
 
 add_subdirectory(lib)
+if(NOT GOOD_MINIMAL)
+  # GOOD_LIBRARY_TARGETS, their export names, libgood.so (GOOD_SHARED), good_install()
+  include(GoodPackage)
+endif()
 
 if(GOOD_BUILD_TOOLS OR GOOD_BUILD_TESTS)
   # (tools/common is built for the tests too: the heap guard, the KITTI adapters)
@@ -100,24 +124,7 @@ add_custom_target(good_size ALL
   COMMENT "Code size of the C99 stages without external libraries: core, match, ground (text/data/bss, bytes)")
 
 if(GOOD_TOP_LEVEL AND NOT GOOD_MINIMAL)
-  include(GNUInstallDirs)
-  include(CMakePackageConfigHelpers)
-  install(DIRECTORY include/good DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  # The static libraries, and the static NLopt whose allocator is routed to
-  # the refine arena (installed as libgood_nlopt.a; goodConfig.cmake imports it).
-  # (io_lcm is not installed: it needs LCM's pkg-config target in the consumer; use it from the tree)
-  set(GOOD_INSTALL_TARGETS good_core good_match good_ground good_track good_refine good_add good_pipeline good_can
-      good)
-  if(TARGET good_can_socket)
-    list(APPEND GOOD_INSTALL_TARGETS good_can_socket)
-  endif()
-  install(TARGETS ${GOOD_INSTALL_TARGETS} EXPORT goodTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(FILES ${GOOD_NLOPT_LIBRARY} DESTINATION ${CMAKE_INSTALL_LIBDIR} RENAME libgood_nlopt.a)
-  install(EXPORT goodTargets NAMESPACE good:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
-  configure_package_config_file(cmake/goodConfig.cmake.in
-    ${PROJECT_BINARY_DIR}/goodConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
-  write_basic_package_version_file(${PROJECT_BINARY_DIR}/goodConfigVersion.cmake
-    COMPATIBILITY SameMajorVersion)
-  install(FILES ${PROJECT_BINARY_DIR}/goodConfig.cmake ${PROJECT_BINARY_DIR}/goodConfigVersion.cmake
-          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
+  # headers, static libraries (+ libgood.so), the CMake package and good.pc, the tools, the DBC
+  # files and the .lcm types (cmake/GoodPackage.cmake)
+  good_install()
 endif()

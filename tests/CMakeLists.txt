@@ -120,7 +120,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   if(NOT GOOD_SANITIZE) # the consumer is built without the sanitizer runtime
     add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh
              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-    set_tests_properties(install_consumer PROPERTIES LABELS integration PASS_REGULAR_EXPRESSION "matched 1, deleted 1")
+    set_tests_properties(install_consumer PROPERTIES LABELS "integration;package"
+                         PASS_REGULAR_EXPRESSION "matched 1, deleted 1.*install: ok")
   endif()
   add_test(NAME ground_vs_gt
            COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval/eval_ground.py $<TARGET_FILE:good-ground>
@@ -147,7 +148,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
 endif()
 
-# NLopt's BOBYQA served by the fixed arena (libnlopt_good.a, allocator renamed):
+# NLopt's BOBYQA served by the fixed arena (libgood_nlopt.a, symbols prefixed, allocator renamed):
 # zero heap calls per optimize; the control links Debian's shared libnlopt and
 # must show heap calls, so that the zero is a measured one.
 add_executable(test_nlopt_arena test_nlopt_arena.c ${PROJECT_SOURCE_DIR}/lib/refine/nlopt_arena.c)
@@ -267,3 +268,32 @@ if(TARGET good-soak AND NOT CMAKE_CROSSCOMPILING AND NOT GOOD_SANITIZE)
   set_tests_properties(soak_fault_leak PROPERTIES PASS_REGULAR_EXPRESSION "FAILED \\(RSS growth;\\)")
 endif()
 # ---- end soak (issue 8)
+
+# ---- build and package (issue 18): the library beside the system's NLopt, libgood.so, a fresh copy
+# A program that links the library and Debian's shared NLopt (NLopt::nlopt) and calls both: the
+# refine stage keeps its prefixed copy; 0 heap calls over 20 frames of good_fuser_step, refine ran.
+if(NOT GOOD_MINIMAL)
+  add_executable(test_consumer_nlopt test_consumer_nlopt.c)
+  target_link_libraries(test_consumer_nlopt PRIVATE good::good NLopt::nlopt good_heap_guard ${CMAKE_DL_LIBS} m)
+  good_target_warnings(test_consumer_nlopt)
+  add_test(NAME test_consumer_nlopt COMMAND test_consumer_nlopt)
+  set_tests_properties(test_consumer_nlopt PROPERTIES LABELS "integration;nomalloc;package")
+endif()
+if(TARGET good_shared)
+  # the same program linked with libgood.so (GOOD_SHARED) in place of the static libraries
+  add_executable(test_consumer_shared test_consumer_nlopt.c)
+  target_compile_definitions(test_consumer_shared PRIVATE GOOD_TEST_SHARED)
+  target_link_libraries(test_consumer_shared PRIVATE good::shared NLopt::nlopt good_heap_guard ${CMAKE_DL_LIBS} m)
+  good_target_warnings(test_consumer_shared)
+  add_test(NAME test_consumer_shared COMMAND test_consumer_shared)
+  set_tests_properties(test_consumer_shared PROPERTIES LABELS "integration;nomalloc;package;shared")
+endif()
+if(NOT CMAKE_CROSSCOMPILING AND NOT GOOD_SANITIZE)
+  # a fresh copy of the sources, no preset: host (no toolchain file) and aarch64 (a plain toolchain file
+  # that names the compilers and a sysroot) configure and build the library; NLopt is built and
+  # prefixed by CMake (tests/check_fresh_build.sh; about a minute on 2 cores)
+  add_test(NAME fresh_build COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_fresh_build.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fresh_build PROPERTIES LABELS "integration;package" TIMEOUT 600 PROCESSORS 2
+                       SKIP_RETURN_CODE 77)
+endif()
+# ---- end build and package (issue 18)

@@ -1,15 +1,70 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Installs the build into a temporary prefix, builds tests/consumer (a user's
-# project: find_package(good), the quick start) against it and runs it.
+# Installs the build into a temporary prefix and uses it as a user would:
+#   - the layout: headers (good_lcm.h only with its library), the static libraries and libgood_nlopt.a
+#     (libgood.so with GOOD_SHARED), the CMake package, good.pc, the tools in bin/, the DBC files in
+#     share/good/can, the .lcm types in share/good/lcm;
+#   - tests/consumer (find_package(good), the installed targets under the tree's names): the quick
+#     start, tests/test_consumer_nlopt.c linked with the system's NLopt as well (and with libgood.so
+#     when installed), a good::io_lcm program when LCM is in the package; each is run;
+#   - the quick start built with `pkg-config --cflags --libs good` alone, and run.
+# Ends with "install: ok" (the ctest pass expression), or exits non-zero.
 #   check_install.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build="$1"; src="$2"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
-cmake -S "$src/tests/consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
-      -DQUICKSTART="$src/examples/quickstart.c" >/dev/null
-cmake --build "$tmp/build" >/dev/null
-"$tmp/build/consumer"
-echo "installed package: $(cd "$tmp/prefix" && find . -name '*.a' | sort | tr '\n' ' ')"
+p="$tmp/prefix"
+fail() { echo "FAILED: $*"; exit 1; }
+cmake --install "$build" --prefix "$p" >/dev/null
+
+# ---- the layout
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
+libdir="$(cache CMAKE_INSTALL_LIBDIR)"; libdir="${libdir:-lib}"
+for f in include/good/good.h "$libdir/libgood_core.a" "$libdir/libgood_refine.a" "$libdir/libgood_nlopt.a" \
+         "$libdir/cmake/good/goodConfig.cmake" "$libdir/cmake/good/goodTargets.cmake" "$libdir/pkgconfig/good.pc"; do
+  [ -f "$p/$f" ] || fail "not installed: $f"
+done
+if [ "$(cache GOOD_WITH_LCM)" = ON ]; then
+  for f in include/good/good_lcm.h "$libdir/libgood_io_lcm.a" "$libdir/pkgconfig/good-lcm.pc"; do
+    [ -f "$p/$f" ] || fail "not installed (LCM on): $f"
+  done
+  ls "$p"/share/good/lcm/*.lcm >/dev/null 2>&1 || fail "no .lcm types in share/good/lcm"
+  [ -x "$p/bin/good-replay" ] || fail "no bin/good-replay"
+else
+  [ ! -e "$p/include/good/good_lcm.h" ] || fail "good_lcm.h installed without its library"
+fi
+if [ "$(cache GOOD_SHARED)" = ON ]; then
+  ls "$p/$libdir"/libgood.so.* >/dev/null 2>&1 || fail "GOOD_SHARED: no libgood.so installed"
+fi
+ls "$p"/share/good/can/*.dbc >/dev/null 2>&1 || fail "no DBC files in share/good/can"
+[ -x "$p/bin/good-kitti" ] || fail "no bin/good-kitti"
+echo "installed: $(cd "$p" && find . -type f \( -name '*.a' -o -name '*.so*' -o -name '*.pc' \) | sort | tr '\n' ' ')"
+echo "installed: $(ls "$p/bin" | wc -l) programs in bin/, $(ls "$p/share/good/can" | wc -l) DBC files," \
+     "$(ls "$p/share/good/lcm" 2>/dev/null | wc -l) .lcm types"
+
+# ---- a CMake user
+cmake -S "$src/tests/consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$p" \
+      -DQUICKSTART="$src/examples/quickstart.c" -DCONSUMER_NLOPT="$src/tests/test_consumer_nlopt.c" \
+      -DHEAP_GUARD_DIR="$src/tools/common" >"$tmp/configure.log" 2>&1 || { cat "$tmp/configure.log"; fail "consumer configure"; }
+cmake --build "$tmp/build" >"$tmp/build.log" 2>&1 || { cat "$tmp/build.log"; fail "consumer build"; }
+"$tmp/build/consumer" || fail "consumer (the quick start)"
+"$tmp/build/consumer_nlopt" || fail "consumer_nlopt (the library and the system's NLopt)"
+if [ -x "$tmp/build/consumer_shared" ]; then
+  "$tmp/build/consumer_shared" || fail "consumer_shared (libgood.so and the system's NLopt)"
+fi
+if [ -x "$tmp/build/consumer_lcm" ]; then
+  "$tmp/build/consumer_lcm" || fail "consumer_lcm (good::io_lcm)"
+fi
+
+# ---- a pkg-config user
+export PKG_CONFIG_PATH="$p/$libdir/pkgconfig"
+flags="$(pkg-config --cflags --libs good)" || fail "pkg-config good"
+echo "pkg-config --cflags --libs good: $flags"
+# shellcheck disable=SC2086 # the flags are words
+cc -std=c99 -o "$tmp/quickstart_pc" "$src/examples/quickstart.c" $flags || fail "quick start with pkg-config's flags"
+LD_LIBRARY_PATH="$p/$libdir" "$tmp/quickstart_pc" | grep -q "matched 1, deleted 1" || fail "quick start (pkg-config) output"
+if [ -f "$p/$libdir/pkgconfig/good-lcm.pc" ]; then
+  pkg-config --exists good-lcm || fail "pkg-config good-lcm: $(pkg-config --print-errors good-lcm 2>&1)"
+fi
+echo "install: ok"

@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * NLopt's BOBYQA served by the fixed arena (lib/refine/nlopt_arena.c) through
- * libnlopt_good.a, whose malloc / calloc / realloc / free are renamed: zero
+ * libgood_nlopt.a, whose malloc / calloc / realloc / free are renamed: zero
  * heap calls per optimize, measured by the process-wide heap guard.
  *
  * Two executables from this file:
- *   test_nlopt_arena          linked with libnlopt_good.a + nlopt_arena.c
+ *   test_nlopt_arena          linked with libgood_nlopt.a + nlopt_arena.c
  *   test_nlopt_arena_control  built with -DGOOD_TEST_NLOPT_CONTROL, linked with
  *                             Debian's shared libnlopt (-lnlopt, not renamed):
  *                             the same loop must show heap calls, so that the
@@ -23,6 +23,9 @@
 #include <string.h>
 #include <time.h>
 
+#ifndef GOOD_TEST_NLOPT_CONTROL
+#include "good_nlopt_prefix.h" /* the library's NLopt: its symbols are prefixed good_nl_ */
+#endif
 #include <nlopt.h>
 
 #include "heap_guard.h"

@@ -19,8 +19,9 @@ add_custom_command(
 
 # The generated codec: plain C, only <lcm/lcm_coretypes.h>; not held to the project's warning set.
 add_library(good_lcm_types STATIC ${GOOD_LCM_GEN_SOURCES})
-target_include_directories(good_lcm_types PUBLIC ${_gen})
-target_include_directories(good_lcm_types SYSTEM PUBLIC ${LCM_INCLUDE_DIRS})
+# (the generated headers are for the tree only: no installed header includes them)
+target_include_directories(good_lcm_types PUBLIC $<BUILD_INTERFACE:${_gen}>)
+target_include_directories(good_lcm_types SYSTEM PUBLIC "$<BUILD_INTERFACE:${LCM_INCLUDE_DIRS}>")
 target_compile_options(good_lcm_types PRIVATE -w)
 set_target_properties(good_lcm_types PROPERTIES C_EXTENSIONS ON POSITION_INDEPENDENT_CODE ON)
 if(GOOD_FUZZ)

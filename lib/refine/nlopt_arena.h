@@ -4,11 +4,14 @@
 /*
  * A fixed, caller-owned arena that serves NLopt's heap calls.
  *
- * The project links libnlopt_good.a (tools/scripts/build-nlopt.sh): Debian's NLopt
- * 2.7.1 built static, whose objects have malloc / calloc / realloc / free
- * renamed to good_nlopt_malloc / _calloc / _realloc / _free. Only NLopt's
- * own references are renamed, so nothing else in the process is affected
- * (no link-wide --wrap=malloc).
+ * The project links libgood_nlopt.a (cmake/GoodNLopt.cmake): NLopt 2.7.1
+ * (Debian's source package by default) built static in the build folder,
+ * whose objects have malloc / calloc / realloc / free renamed to
+ * good_nlopt_malloc / _calloc / _realloc / _free and every symbol they
+ * define prefixed with good_nl_ (callers include the generated
+ * good_nlopt_prefix.h before <nlopt.h>). Only NLopt's own references are
+ * renamed, so nothing else in the process is affected (no link-wide
+ * --wrap=malloc), and a program may link another NLopt beside it.
  *
  * Use (one arena per refine state, one buffer for everything):
  *
@@ -45,7 +48,9 @@
  * Process state: the bound arena is the one piece of process state, a
  * thread-local pointer (GOOD_NLOPT_ARENA_TLS, `__thread` by default: gcc and
  * clang accept it under -std=c99 -pedantic without a diagnostic, whereas C11's
- * _Thread_local draws "ISO C99 does not support '_Thread_local'"). It is safe
+ * _Thread_local draws "ISO C99 does not support '_Thread_local'"). The compiler
+ * picks the TLS model: local-exec in the static libraries (position-dependent
+ * code), a dynamic model when built PIC for libgood.so (GOOD_SHARED). It is safe
  * because it is set and cleared around each NLopt call sequence on the same
  * thread: NLopt does not call back into the allocator from other threads,
  * and each thread sees only its own binding. A single-threaded target without

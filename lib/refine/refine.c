@@ -1,8 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /* BOBYQA refinement of matched boxes; NLopt's heap calls go to the state's arena. */
 #include <math.h>
-#include <nlopt.h>
 #include <string.h>
+
+/* the library's own NLopt (cmake/GoodNLopt.cmake): its API is good_nl_nlopt_*, so that a program
+ * that also links another NLopt keeps both apart; the generated #defines come before <nlopt.h> */
+#include "good_nlopt_prefix.h"
+#include <nlopt.h>
 
 #include "good/good_geometry.h"
 #include "good/good_refine.h"

@@ -1,8 +1,44 @@
 # SPDX-License-Identifier: MIT
-# A user's project: finds the installed good package and builds the quick start against it.
+# A user's project: finds the installed good package (tests/check_install.sh installs it) and builds
+# against it: the quick start (good::good); with CONSUMER_NLOPT, tests/test_consumer_nlopt.c linked with
+# the system's NLopt too (and with libgood.so, good::shared, when the package has it); with LCM,
+# a program using good::io_lcm.
 cmake_minimum_required(VERSION 3.20)
-project(good_consumer LANGUAGES C)
+project(good_consumer LANGUAGES C CXX)
 find_package(good 0.1 REQUIRED CONFIG)
+# the installed targets carry the source tree's names
+foreach(t good core match ground track can refine add pipeline)
+  if(NOT TARGET good::${t})
+    message(FATAL_ERROR "the installed package has no good::${t}")
+  endif()
+endforeach()
+if(good_WITH_LCM AND NOT TARGET good::io_lcm)
+  message(FATAL_ERROR "the installed package was built with LCM but has no good::io_lcm")
+endif()
+
 add_executable(consumer ${QUICKSTART})
 set_target_properties(consumer PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 target_link_libraries(consumer PRIVATE good::good)
+
+if(CONSUMER_NLOPT)
+  # the heap counter (tools/common, not part of the package) from its sources
+  find_package(NLopt 2.6 REQUIRED)
+  add_library(heap_guard STATIC ${HEAP_GUARD_DIR}/heap_guard.c ${HEAP_GUARD_DIR}/heap_guard_new.cpp)
+  target_include_directories(heap_guard PUBLIC ${HEAP_GUARD_DIR})
+  target_compile_options(heap_guard PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+  add_executable(consumer_nlopt ${CONSUMER_NLOPT})
+  set_target_properties(consumer_nlopt PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+  target_link_libraries(consumer_nlopt PRIVATE good::good NLopt::nlopt heap_guard ${CMAKE_DL_LIBS} m)
+  if(TARGET good::shared)
+    add_executable(consumer_shared ${CONSUMER_NLOPT})
+    set_target_properties(consumer_shared PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+    target_compile_definitions(consumer_shared PRIVATE GOOD_TEST_SHARED)
+    target_link_libraries(consumer_shared PRIVATE good::shared NLopt::nlopt heap_guard ${CMAKE_DL_LIBS} m)
+  endif()
+endif()
+
+if(TARGET good::io_lcm)
+  add_executable(consumer_lcm lcm_consumer.c)
+  set_target_properties(consumer_lcm PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+  target_link_libraries(consumer_lcm PRIVATE good::io_lcm)
+endif()

@@ -2,8 +2,11 @@
 # SPDX-License-Identifier: MIT
 # Installs what the build and the tests need on Debian 12 (run as root), and
 # only what is missing: a second run does nothing but check.
-#   host:   compilers, Eigen, NLopt, LCM, libccd, cmocka, can-utils, Boost (benchmark peer),
+#   host:   compilers, NLopt, LCM, libccd, cmocka, can-utils, Boost (benchmark peer),
 #           iproute2 (the LCM node test runs in its own network namespace)
+#   nlopt:  Debian's NLopt 2.7.1 source package (`apt-get source nlopt`, a deb-src entry added once)
+#           unpacked into /usr/local/src/nlopt-2.7.1: CMake builds the refine stage's arena copy of
+#           NLopt from it in every build folder (cmake/GoodNLopt.cmake; -DGOOD_NLOPT_SOURCE_DIR overrides)
 #   cross:  aarch64 / armhf gcc, qemu-user, arm64 libraries via multiarch,
 #           arm-none-eabi gcc + newlib for the bare-metal `minimal` build,
 #           armhf likewise; Debian's arm64 / armhf LCM unpacked into
@@ -18,8 +21,8 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 
-host_pkgs=(build-essential cmake ninja-build pkg-config git python3 python3-venv python3-pip
-  libeigen3-dev libnlopt-dev liblcm-dev liblcm-bin libglib2.0-dev libccd-dev libcmocka-dev
+host_pkgs=(build-essential cmake ninja-build pkg-config git python3 python3-venv python3-pip dpkg-dev
+  libnlopt-dev liblcm-dev liblcm-bin libglib2.0-dev libccd-dev libcmocka-dev
   can-utils libboost-dev iproute2
   gcc-aarch64-linux-gnu g++-aarch64-linux-gnu gcc-arm-linux-gnueabihf g++-arm-linux-gnueabihf
   qemu-user qemu-user-static gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
@@ -107,5 +110,32 @@ if ! "$venv/bin/python" -c "import shapely, numpy, matplotlib, pytest, cantools,
   log "pip install -r tools/requirements.txt"
   quiet "$venv/bin/pip" install -r "$here/tools/requirements.txt"
 fi
-bash "$here/tools/scripts/build-nlopt.sh" all
+# NLopt's source for the refine stage's arena copy (cmake/GoodNLopt.cmake builds it per build folder):
+# Debian's source package, the Debian patches applied, in a fixed system place CMake looks in.
+nlopt_src=/usr/local/src/nlopt-2.7.1
+if [ ! -f "$nlopt_src/CMakeLists.txt" ] || [ ! -f "$nlopt_src/src/api/nlopt.h" ]; then
+  # a deb-src entry for bookworm, added once (a separate deb822 file)
+  srcfile=/etc/apt/sources.list.d/good-deb-src.sources
+  if ! apt-cache showsrc nlopt 2>/dev/null | grep -q '^Package: nlopt'; then
+    if [ ! -f "$srcfile" ]; then
+      uri="$(sed -n 's/^URIs:[[:space:]]*//p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -n 1)"
+      [ -n "$uri" ] || uri="http://deb.debian.org/debian"
+      log "adding a deb-src entry: $srcfile ($uri bookworm)"
+      printf 'Types: deb-src\nURIs: %s\nSuites: bookworm\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
+        "$uri" | $SUDO tee "$srcfile" >/dev/null
+    fi
+    updated=0 # the new source list needs its own update
+    apt_update
+  fi
+  log "apt-get source nlopt -> $nlopt_src"
+  tmp="$(mktemp -d)"
+  chmod 755 "$tmp" # (apt's _apt user writes the download when not run as root)
+  ( cd "$tmp" && quiet apt-get source nlopt )
+  [ -f "$tmp/nlopt-2.7.1/CMakeLists.txt" ] || { log "FAILED: apt-get source nlopt gave: $(ls "$tmp" | tr '\n' ' ')"; exit 1; }
+  $SUDO mkdir -p "$(dirname "$nlopt_src")"
+  $SUDO rm -rf "$nlopt_src"
+  $SUDO mv "$tmp/nlopt-2.7.1" "$nlopt_src"
+  $SUDO chmod -R a+rX "$nlopt_src"
+  rm -rf "$tmp"
+fi
 log "ok"

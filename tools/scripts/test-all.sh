@@ -3,8 +3,12 @@
 # The README's test command (and CI's, through .ci/run): installs what is
 # missing, then builds and runs every test configuration:
 #   minimal       bare-metal core with arm-none-eabi-gcc (compile + code size)
-#   host-debug    unit + integration tests (incl. 10^6 pairs against Shapely)
+#   host-debug    unit + integration tests (incl. 10^6 pairs against Shapely, a fresh copy of the sources
+#                 configured and built with no preset for the host and with a plain aarch64 toolchain file)
 #   host-asan     the same under ASan + UBSan
+#   host-notests  GOOD_BUILD_TESTS=OFF: the library, tools and examples build without the tests (build only)
+#   host-shared   GOOD_SHARED=ON: libgood.so; the unit tests and the package tests (the consumer of
+#                 libgood.so beside the system's NLopt, the installed package)
 #   aarch64       cross-built, tests under qemu-user
 #   armhf         cross-built (32-bit), tests under qemu-user
 #   fuzz          clang, ASan + UBSan: the libFuzzer harnesses over their seeds and regressions, a brief
@@ -62,6 +66,8 @@ start=$(date +%s)
 run_cfg minimal
 run_cfg host-debug test
 run_cfg host-asan test
+run_cfg host-notests
+run_cfg host-shared test
 run_cfg aarch64 test
 run_cfg armhf test
 run_cfg fuzz test
