@@ -4,7 +4,7 @@
 #   good_shared            libgood.so (GOOD_SHARED): the objects of those libraries (PIC) and the
 #                          refine stage's prefixed NLopt, whose symbols it does not export; good::shared
 #   good_install()         headers, libraries, CMake package (target names = the tree's aliases:
-#                          good::core, good::refine, ..., good::io_lcm), good.pc (+ good-lcm.pc),
+#                          good::core, good::refine, ..., good::lcm), good.pc (+ good-lcm.pc),
 #                          the tools (bin/), the DBC files (share/good/can) and .lcm types (share/good/lcm)
 include_guard(GLOBAL)
 include(GNUInstallDirs)
@@ -27,9 +27,9 @@ foreach(_t IN LISTS GOOD_LIBRARY_TARGETS)
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})
 endforeach()
 set(GOOD_LCM_TARGETS "")
-if(TARGET good_io_lcm)
-  set(GOOD_LCM_TARGETS good_io_lcm good_lcm_types)
-  set_target_properties(good_io_lcm PROPERTIES EXPORT_NAME io_lcm)
+if(TARGET good_lcm)
+  set(GOOD_LCM_TARGETS good_lcm good_lcm_types)
+  set_target_properties(good_lcm PROPERTIES EXPORT_NAME lcm)
   set_target_properties(good_lcm_types PROPERTIES EXPORT_NAME lcm_types)
 endif()
 
@@ -91,7 +91,7 @@ function(good_install)
   install(FILES ${PROJECT_BINARY_DIR}/goodConfig.cmake ${PROJECT_BINARY_DIR}/goodConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/good)
 
-  # pkg-config: good.pc (the library), good-lcm.pc (io_lcm, when built)
+  # pkg-config: good.pc (the library), good-lcm.pc (good::lcm, when built)
   # (relocatable: the prefix is found from the .pc file's own place, as `cmake --install --prefix` may move it)
   if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
     set(GOOD_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
@@ -101,7 +101,7 @@ function(good_install)
     string(REGEX REPLACE "/$" "" GOOD_PC_PREFIX "${GOOD_PC_PREFIX}")
   endif()
   # link order: each stage before what it uses
-  set(_order pipeline add refine match ground track can_socket can core)
+  set(_order fuser add refine match ground track can_socket can core)
   set(_libs "")
   foreach(_n IN LISTS _order)
     if(TARGET good_${_n} AND good_${_n} IN_LIST GOOD_LIBRARY_TARGETS)
@@ -157,6 +157,6 @@ function(good_install)
   # the CAN database and the LCM types (wherever the tree keeps them)
   file(GLOB _dbc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/io_can/*.dbc)
   install(FILES ${_dbc} DESTINATION ${CMAKE_INSTALL_DATADIR}/good/can)
-  file(GLOB _lcm CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lcm/*.lcm ${PROJECT_SOURCE_DIR}/lib/io_lcm/types/*.lcm)
+  file(GLOB _lcm CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/io_lcm/types/*.lcm)
   install(FILES ${_lcm} DESTINATION ${CMAKE_INSTALL_DATADIR}/good/lcm)
 endfunction()

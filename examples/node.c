@@ -28,7 +28,7 @@
 
 #include "good/good.h"
 #include "good/good_lcm.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 #ifdef GOOD_NODE_HEAP_GUARD
 #include "heap_guard.h"
@@ -55,8 +55,8 @@ static good_fuser_t g_fuser;
 static good_track_config_t g_tcfg;
 static good_track_state_t g_tracker;
 static good_calib_t g_calib_used; /* the calibration the fuser runs with */
-static good_collector_config_t g_ccfg;
-static good_collector_t g_col;
+static good_lcm_collector_config_t g_ccfg;
+static good_lcm_collector_t g_col;
 static good_lcm_io_t g_io;
 static good_object_t g_fused[GOOD_MAX_OBJECTS];
 static good_object_t g_tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
@@ -116,7 +116,7 @@ int main(int argc, char **argv)
     uint64_t heap_calls = 0, heap_iters = 0;
     int64_t last_sweep = -1, t_start;
     struct sigaction sa;
-    good_collector_config_default(&g_ccfg);
+    good_lcm_collector_config_default(&g_ccfg);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -140,9 +140,9 @@ int main(int argc, char **argv)
     good_track_config_default(&g_tcfg);
     fuser_ws_bytes = good_fuser_workspace_bytes(&g_fcfg);
     fuser_ws = NULL;
-    col_ws = malloc(good_collector_workspace_bytes(&g_ccfg));
+    col_ws = malloc(good_lcm_collector_workspace_bytes(&g_ccfg));
     if (posix_memalign(&fuser_ws, 16, fuser_ws_bytes) != 0 || col_ws == NULL ||
-        good_collector_init(&g_col, &g_ccfg, col_ws, good_collector_workspace_bytes(&g_ccfg)) < 0 ||
+        good_lcm_collector_init(&g_col, &g_ccfg, col_ws, good_lcm_collector_workspace_bytes(&g_ccfg)) < 0 ||
         good_lcm_io_init(&g_io, NULL, &g_col) < 0) {
         fprintf(stderr, "good-node: init failed\n");
         return 1;
@@ -161,7 +161,7 @@ int main(int argc, char **argv)
     /* ---- the loop ---- */
     while (!g_stop) {
         good_frame_t f;
-        good_collector_info_t info;
+        good_lcm_collector_info_t info;
         bool ready = true;
         const good_calib_t *calib;
         uint32_t seq;
@@ -204,11 +204,11 @@ int main(int argc, char **argv)
         }
         while (ready && calib_seq != 0u) {
             size_t n = 0;
-            good_fuse_stats_t s;
-            good_fuse_track_result_t res;
+            good_fuser_stats_t s;
+            good_fuser_track_result_t res;
             good_lcm_diag_t d;
             const good_object_t *objs = g_fused;
-            (void)good_collector_pop(&g_col, wall_us(), &f, &info, &ready);
+            (void)good_lcm_collector_pop(&g_col, wall_us(), &f, &info, &ready);
             if (!ready) break;
             /* fuse, then track (tracked boxes replace their detections; a tracker error leaves the fused ones) */
             (void)good_fuser_track_step(&g_fuser, &g_tracker, &f, NULL, g_fused, GOOD_MAX_OBJECTS, g_tracked,
@@ -256,12 +256,12 @@ int main(int argc, char **argv)
 
     /* ---- clean shutdown ---- */
     {
-        const good_lcm_counters_t *c = good_collector_counters(&g_col);
+        const good_lcm_counters_t *c = good_lcm_collector_counters(&g_col);
         bool ready = true;
         good_frame_t f;
         uint64_t unfused = 0;
         while (ready) { /* what is still pending is not fused after a stop: counted */
-            (void)good_collector_flush(&g_col, &f, NULL, &ready);
+            (void)good_lcm_collector_flush(&g_col, &f, NULL, &ready);
             unfused += ready;
         }
         printf("good-node: %llu frames, %llu objects, sweep id gaps %llu, pending at stop %llu, publish errors %llu\n"

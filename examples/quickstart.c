@@ -18,7 +18,7 @@ int main(void)
     good_box2d_t boxes2d[1] = {{510.0f, 190.0f, 625.0f, 265.0f, 0.95f, GOOD_CLASS_CAR}};
     good_frame_t frame = {0};
     good_object_t out[8];
-    good_fuse_stats_t st;
+    good_fuser_stats_t st;
     size_t n, i;
     for (i = 0; i < 12; i++) cam->P[i] = P[i], cam->T_cam_lidar.R[i % 9] = R[i % 9];
     cam->width_px = 1240.0f, cam->height_px = 380.0f, cam->class_mask = 1u << GOOD_CLASS_CAR;

@@ -41,10 +41,11 @@ if(NOT GOOD_MINIMAL)
   # add uses libccd (Debian's, shared): not part of the bare-metal build
   good_stage(add SOURCES add/add.c DEPS good::ccd)
   target_link_libraries(good_add PUBLIC good_ground)
-  good_stage(pipeline SOURCES pipeline/pipeline.c pipeline/ingest.c pipeline/associate.c pipeline/refined.c
-             pipeline/kod.c pipeline/add_stage.c pipeline/fuse_track.c
+  good_stage(fuser SOURCES fuser/fuser.c fuser/ingest.c fuser/associate.c fuser/refined.c
+             fuser/kod.c fuser/add_stage.c fuser/fuse_track.c
              DEPS good_match good_refine good_add good_ground good_track)
-  target_link_libraries(good_pipeline PUBLIC good_match good_refine good_add good_ground good_track)
+  target_link_libraries(good_fuser PUBLIC good_match good_refine good_add good_ground good_track)
+  add_library(good::pipeline ALIAS good_fuser) # the earlier name of good::fuser
   if(GOOD_WITH_LCM)
     # LCM in and out (Linux, optional): .lcm types, frame assembly, the LCM binding
     add_subdirectory(io_lcm)
@@ -56,5 +57,5 @@ add_library(good INTERFACE)
 add_library(good::good ALIAS good)
 target_link_libraries(good INTERFACE good_core good_ground good_track)
 if(NOT GOOD_MINIMAL)
-  target_link_libraries(good INTERFACE good_pipeline)
+  target_link_libraries(good INTERFACE good_fuser)
 endif()

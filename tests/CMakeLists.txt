@@ -40,10 +40,10 @@ good_add_test(test_nomalloc SOURCES test_nomalloc.c LIBS good::core LABELS "unit
 
 good_add_test(test_match SOURCES test_match.c LIBS good::match LABELS unit)
 good_add_test(test_refine SOURCES test_refine.c LIBS good::refine LABELS "unit;nomalloc")
-good_add_test(test_pipeline SOURCES test_pipeline.c LIBS good::pipeline LABELS "unit;nomalloc")
+good_add_test(test_fuser SOURCES test_fuser.c LIBS good::fuser LABELS "unit;nomalloc")
 
 good_add_test(test_ground SOURCES test_ground.c LIBS good::ground LABELS "unit;nomalloc")
-good_add_test(test_add SOURCES test_add.c LIBS good::add good::pipeline LABELS "unit;nomalloc")
+good_add_test(test_add SOURCES test_add.c LIBS good::add good::fuser LABELS "unit;nomalloc")
 # the tracker built with UNIT_TESTING (GOOD_ASSERT is mock_assert), its private header visible
 add_library(good_track_ut STATIC ${GOOD_TRACK_SOURCES})
 target_include_directories(good_track_ut PUBLIC ${PROJECT_SOURCE_DIR}/lib/track PRIVATE ${PROJECT_SOURCE_DIR}/lib/core)
@@ -61,7 +61,7 @@ endif()
 # real data (../shared/data): skipped with a message where it is absent, failing where GOOD_NO_SKIP is set (.ci/run)
 set(GOOD_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared real data")
 add_executable(test_kitti_nomalloc test_kitti_nomalloc.c)
-target_link_libraries(test_kitti_nomalloc PRIVATE good::pipeline good_kitti_io good_test_support good::cmocka m)
+target_link_libraries(test_kitti_nomalloc PRIVATE good::fuser good_kitti_io good_test_support good::cmocka m)
 good_target_warnings(test_kitti_nomalloc)
 add_test(NAME test_kitti_nomalloc COMMAND test_kitti_nomalloc ${GOOD_SHARED_DATA})
 set_tests_properties(test_kitti_nomalloc PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;nomalloc")
@@ -166,14 +166,16 @@ add_test(NAME test_nlopt_arena_control COMMAND test_nlopt_arena_control)
 set_tests_properties(test_nlopt_arena_control PROPERTIES LABELS "unit;nomalloc")
 
 # ---- LCM in and out (issue 6)
-if(GOOD_WITH_LCM AND TARGET good_io_lcm)
-  good_add_test(test_lcm SOURCES test_lcm.c LIBS good::io_lcm LABELS unit)
+if(GOOD_WITH_LCM AND TARGET good_lcm)
+  good_add_test(test_lcm SOURCES test_lcm.c LIBS good::lcm LABELS unit)
   set_tests_properties(test_lcm PROPERTIES TIMEOUT 60) # its file:// case starts a thread in LCM
-  good_add_test(test_lcm_nomalloc SOURCES test_lcm_nomalloc.c LIBS good::io_lcm LABELS "unit;nomalloc")
+  good_add_test(test_lcm_nomalloc SOURCES test_lcm_nomalloc.c LIBS good::lcm LABELS "unit;nomalloc")
+  # the earlier names (good_pipeline.h, good_collector_*) still compile and work
+  good_add_test(test_compat SOURCES test_compat.c LIBS good::lcm LABELS unit)
   # the node with the heap counter around each loop iteration (LCM's own calls included)
   add_executable(good-node-heapcheck ${PROJECT_SOURCE_DIR}/examples/node.c)
   target_compile_definitions(good-node-heapcheck PRIVATE GOOD_NODE_HEAP_GUARD)
-  target_link_libraries(good-node-heapcheck PRIVATE good::good good::io_lcm good_test_support)
+  target_link_libraries(good-node-heapcheck PRIVATE good::good good::lcm good_test_support)
   good_target_warnings(good-node-heapcheck)
   if(NOT CMAKE_CROSSCOMPILING)
     # kitti2lcm + good-replay + lcm2kitti == good-kitti on sequence 0001 (with its 31 scans), and

@@ -71,13 +71,13 @@ for cfg in "${cfgs[@]}"; do
   fi
   say "$cfg: configured and built in $((SECONDS - t0)) s"
   # the stage libraries (and the LCM binding where LCM is on)
-  libs=(core match ground track can refine add pipeline)
+  libs=(core match ground track can refine add fuser)
   if [ "$cfg" = aarch64 ]; then
     [ "$lcm" = OFF ] || bad "$cfg: GOOD_WITH_LCM is '$lcm' with a plain toolchain file (the host's LCM)"
     grep -q "GOOD_WITH_LCM defaults to OFF" "$tmp/$cfg.configure.log" || bad "$cfg: no message about LCM"
   else
     [ "$lcm" = ON ] || bad "$cfg: GOOD_WITH_LCM is '$lcm' natively"
-    libs+=(io_lcm)
+    libs+=(lcm)
   fi
   for l in "${libs[@]}"; do
     a="$(find "$b/lib" -name "libgood_$l.a" | head -n 1)"

@@ -6,7 +6,7 @@
 #     share/good/can, the .lcm types in share/good/lcm;
 #   - tests/consumer (find_package(good), the installed targets under the tree's names): the quick
 #     start, tests/test_consumer_nlopt.c linked with the system's NLopt as well (and with libgood.so
-#     when installed), a good::io_lcm program when LCM is in the package; each is run;
+#     when installed), a good::lcm program when LCM is in the package; each is run;
 #   - the quick start built with `pkg-config --cflags --libs good` alone, and run.
 # Ends with "install: ok" (the ctest pass expression), or exits non-zero.
 #   check_install.sh BUILD_DIR SOURCE_DIR
@@ -26,7 +26,7 @@ for f in include/good/good.h "$libdir/libgood_core.a" "$libdir/libgood_refine.a"
   [ -f "$p/$f" ] || fail "not installed: $f"
 done
 if [ "$(cache GOOD_WITH_LCM)" = ON ]; then
-  for f in include/good/good_lcm.h "$libdir/libgood_io_lcm.a" "$libdir/pkgconfig/good-lcm.pc"; do
+  for f in include/good/good_lcm.h "$libdir/libgood_lcm.a" "$libdir/pkgconfig/good-lcm.pc"; do
     [ -f "$p/$f" ] || fail "not installed (LCM on): $f"
   done
   ls "$p"/share/good/lcm/*.lcm >/dev/null 2>&1 || fail "no .lcm types in share/good/lcm"
@@ -54,7 +54,7 @@ if [ -x "$tmp/build/consumer_shared" ]; then
   "$tmp/build/consumer_shared" || fail "consumer_shared (libgood.so and the system's NLopt)"
 fi
 if [ -x "$tmp/build/consumer_lcm" ]; then
-  "$tmp/build/consumer_lcm" || fail "consumer_lcm (good::io_lcm)"
+  "$tmp/build/consumer_lcm" || fail "consumer_lcm (good::lcm)"
 fi
 
 # ---- a pkg-config user

@@ -9,7 +9,7 @@
 
 #include "good/good_add.h"
 #include "good/good_geometry.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "heap_guard.h"
 
 #define NPTS 40000

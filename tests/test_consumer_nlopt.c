@@ -98,7 +98,7 @@ int main(void)
                                {{30.0f, -6.0f, -0.9f}, {4.0f, 1.7f, 1.5f}, 0.0f, -1.0f, GOOD_CLASS_CAR}};
     good_box2d_t boxes2d[1] = {{510.0f, 190.0f, 625.0f, 265.0f, 0.95f, GOOD_CLASS_CAR}};
     good_frame_t frame;
-    good_fuse_stats_t st[FRAMES];
+    good_fuser_stats_t st[FRAMES];
     size_t n[FRAMES], sys_calls, i, k;
     int maj = 0, min = 0, bug = 0, rc[FRAMES];
     good_heap_counts_t c;

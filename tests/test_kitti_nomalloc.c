@@ -14,7 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "heap_guard.h"
 #include "kitti_io.h"
 
@@ -36,7 +36,7 @@ static void test_kitti_nomalloc_whole_sequence_zero_heap(void **state)
     good_heap_guard_begin();
     for (f = 0; f < seq.n_frames; f++) {
         good_frame_t fr;
-        good_fuse_stats_t st;
+        good_fuser_stats_t st;
         size_t n;
         memset(&fr, 0, sizeof fr);
         fr.t_us = (int64_t)f * 100000;

@@ -10,10 +10,10 @@
 #include <unistd.h>
 
 #include "good/good_lcm.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 
-static good_collector_config_t g_ccfg;
-static good_collector_t g_col;
+static good_lcm_collector_config_t g_ccfg;
+static good_lcm_collector_t g_col;
 static good_lcm_io_t g_io;
 static float g_ws[4 * 2 * 8192];
 static unsigned char g_buf[GOOD_LCM_TX_BYTES];
@@ -25,11 +25,11 @@ static union {
 static int setup(void **state)
 {
     (void)state;
-    good_collector_config_default(&g_ccfg);
+    good_lcm_collector_config_default(&g_ccfg);
     g_ccfg.n_cameras = 2;
     g_ccfg.max_points = 8192;
     g_ccfg.n_slots = 2;
-    if (good_collector_init(&g_col, &g_ccfg, g_ws, sizeof g_ws) != GOOD_OK) return -1;
+    if (good_lcm_collector_init(&g_col, &g_ccfg, g_ws, sizeof g_ws) != GOOD_OK) return -1;
     return good_lcm_io_init(&g_io, NULL, &g_col) == GOOD_OK ? 0 : -1;
 }
 
@@ -81,10 +81,10 @@ static good_status_t send2d(int64_t t, uint8_t cam, const good_box2d_t *b, size_
     return good_lcm_io_ingest(&g_io, GOOD_LCM_CH_DET2D, g_buf, len, rx);
 }
 
-static bool pop(int64_t now, good_frame_t *f, good_collector_info_t *info)
+static bool pop(int64_t now, good_frame_t *f, good_lcm_collector_info_t *info)
 {
     bool ready = false;
-    assert_int_equal(good_collector_pop(&g_col, now, f, info, &ready), GOOD_OK);
+    assert_int_equal(good_lcm_collector_pop(&g_col, now, f, info, &ready), GOOD_OK);
     return ready;
 }
 
@@ -93,7 +93,7 @@ static void test_lcm_roundtrip_det3d_det2d_bit_exact(void **state)
     good_box3d_t b[3] = {car(10, 1, 5.0f), car(20, -3, 1.5f), car(-5, 2, -1.0f)};
     good_box2d_t d[2] = {img(100), img(600)};
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     (void)state;
     b[1].class_id = GOOD_CLASS_PEDESTRIAN;
     assert_int_equal(send2d(1000000, 0, d, 2, 1), GOOD_OK); /* 2D first: waits in the queue */
@@ -121,7 +121,7 @@ static void test_lcm_missing_camera_timeout_fuses_without_it(void **state)
     good_box3d_t b = car(10, 1, 5.0f);
     good_box2d_t d = img(100);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     (void)state;
     assert_int_equal(send3d(2000000, 1, &b, 1, 100), GOOD_OK);
     assert_int_equal(send2d(2000000, 0, &d, 1, 110), GOOD_OK);
@@ -152,7 +152,7 @@ static void test_lcm_duplicate_late_out_of_order_counted(void **state)
     assert_int_equal(g_col.cnt.n_out_of_order, 1);
     /* both slots are in use: the oldest (sweep 4) is forced out first, in time order */
     {
-        good_collector_info_t info;
+        good_lcm_collector_info_t info;
         assert_true(pop(5, &f, &info));
         assert_int_equal(info.sweep_id, 4);
         assert_int_equal(info.reason, GOOD_EMIT_FORCED);
@@ -172,7 +172,7 @@ static void test_lcm_second_sweep_with_same_time_is_duplicate(void **state)
 {
     good_box3d_t b = car(10, 1, 5.0f);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     (void)state;
     assert_int_equal(send3d(3000000, 5, &b, 1, 0), GOOD_OK);
     assert_int_equal(send3d(3000000, 6, &b, 1, 1), GOOD_ERR_RANGE);
@@ -193,7 +193,7 @@ static void test_lcm_clock_jump_back_resyncs(void **state)
     good_box3d_t b = car(10, 1, 5.0f);
     good_box2d_t d = img(100);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     (void)state;
     assert_int_equal(g_ccfg.resync_us, 1000000);
     assert_int_equal(send3d(5000000, 1, &b, 1, 0), GOOD_OK);
@@ -220,7 +220,7 @@ static void test_lcm_points_chunks_assembled_in_any_order(void **state)
     good_box3d_t b = car(10, 1, 5.0f);
     good_box2d_t d = img(100);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     size_t i, len;
     int k;
     (void)state;
@@ -250,7 +250,7 @@ static void test_lcm_points_incomplete_frame_fused_without_points(void **state)
     static float pts[5000 * 4];
     good_box3d_t b = car(10, 1, 5.0f);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     size_t len;
     (void)state;
     memset(pts, 0, sizeof pts);
@@ -348,7 +348,7 @@ static void test_lcm_kod_keeps_box_of_missing_camera(void **state)
     good_box3d_t weak = car(30.0f, -6.0f, -1.0f); /* low raw score, in view of camera 0 */
     good_box2d_t d = img(100);
     good_object_t out[8];
-    good_fuse_stats_t st;
+    good_fuser_stats_t st;
     good_frame_t f;
     size_t n;
     const float P[12] = {700, 0, 620, 0, 0, 700, 190, 0, 0, 0, 1, 0};
@@ -450,7 +450,7 @@ static void test_lcm_memq_end_to_end(void **state)
     good_box2d_t d = {510.0f, 190.0f, 625.0f, 265.0f, 0.95f, GOOD_CLASS_CAR};
     good_object_t out[8];
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     size_t n, len;
     lcm_t *lcm = lcm_create("memq://");
     const float P[12] = {700, 0, 620, 0, 0, 700, 190, 0, 0, 0, 1, 0};
@@ -505,7 +505,7 @@ static void test_lcm_file_log_replay(void **state)
     good_box3d_t b = car(10, 1, 5.0f);
     good_box2d_t d = img(100);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     int frames = 0;
     (void)state;
     assert_true(fd >= 0);
@@ -560,7 +560,7 @@ static void test_lcm_camera_offset_and_window(void **state)
     good_box3d_t b = car(10, 1, 5.0f);
     good_box2d_t d = img(100);
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     (void)state;
     g_ccfg.cam_offset_us[1] = -30000;
     g_ccfg.window_us = 10000;
@@ -594,7 +594,7 @@ static void test_lcm_over_capacity_keeps_highest_scores(void **state)
     for (i = 0; i < GOOD_MAX_BOXES_3D + 40u; i++) {
         b[i] = car((float)i, 0.0f, (float)((i * 37u) % 211u)); /* distinct scores, unordered */
     }
-    assert_int_equal(good_collector_push_det3d(&g_col, 1, 1, b, GOOD_MAX_BOXES_3D + 40u, 0), GOOD_NOTE_TRUNCATED);
+    assert_int_equal(good_lcm_collector_push_det3d(&g_col, 1, 1, b, GOOD_MAX_BOXES_3D + 40u, 0), GOOD_NOTE_TRUNCATED);
     assert_true(pop(0, &f, NULL));
     assert_int_equal(f.n_boxes3d, GOOD_MAX_BOXES_3D);
     assert_int_equal(g_col.cnt.drop_capacity, 40);

@@ -9,11 +9,11 @@
 #include <string.h>
 
 #include "good/good_lcm.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "heap_guard.h"
 
-static good_collector_config_t g_ccfg;
-static good_collector_t g_col;
+static good_lcm_collector_config_t g_ccfg;
+static good_lcm_collector_t g_col;
 static good_lcm_io_t g_io;
 static good_fuser_config_t g_fcfg;
 static good_fuser_t g_fuser;
@@ -28,8 +28,8 @@ static void one_frame(int k, size_t *n_objects)
     good_box3d_t b[2] = {{{15.0f, 1.0f, -0.9f}, {4.1f, 1.7f, 1.5f}, 0.1f, 8.0f, GOOD_CLASS_CAR},
                          {{30.0f, -6.0f, -0.9f}, {4.0f, 1.7f, 1.5f}, 0.0f, -1.0f, GOOD_CLASS_CAR}};
     good_box2d_t d = {510.0f, 190.0f, 625.0f, 265.0f, 0.95f, GOOD_CLASS_CAR};
-    good_fuse_stats_t st;
-    good_collector_info_t info;
+    good_fuser_stats_t st;
+    good_lcm_collector_info_t info;
     good_lcm_diag_t diag;
     good_frame_t f;
     const void *data;
@@ -44,7 +44,7 @@ static void one_frame(int k, size_t *n_objects)
     assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_DET2D, g_buf, len, t), GOOD_OK);
     assert_int_equal(good_lcm_encode_det3d(t, k, b, 2, g_buf, sizeof g_buf, &len), GOOD_OK);
     assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_DET3D, g_buf, len, t), GOOD_OK);
-    assert_int_equal(good_collector_pop(&g_col, t, &f, &info, &ready), GOOD_OK);
+    assert_int_equal(good_lcm_collector_pop(&g_col, t, &f, &info, &ready), GOOD_OK);
     assert_true(ready);
     assert_int_equal(f.n_points, 6000);
     assert_true(good_fuser_step(&g_fuser, &f, out, GOOD_MAX_OBJECTS, &n, &st) >= 0);
@@ -81,9 +81,9 @@ static void test_lcm_loop_no_heap_per_frame(void **state)
     calib.cam[0].height_px = 380.0f;
     calib.cam[0].class_mask = 1u << GOOD_CLASS_CAR;
     calib.n_cameras = 1;
-    good_collector_config_default(&g_ccfg);
+    good_lcm_collector_config_default(&g_ccfg);
     g_ccfg.max_points = 8192;
-    assert_int_equal(good_collector_init(&g_col, &g_ccfg, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(good_lcm_collector_init(&g_col, &g_ccfg, g_ws, sizeof g_ws), GOOD_OK);
     assert_int_equal(good_lcm_io_init(&g_io, NULL, &g_col), GOOD_OK);
     good_fuser_config_default(&g_fcfg);
     assert_int_equal(good_fuser_init(&g_fuser, &g_fcfg, &calib), GOOD_OK);

@@ -8,7 +8,7 @@
 #include "good/good_add.h"
 #include "good/good_ground.h"
 #include "good/good_match.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_refine.h"
 #include "good/good_track.h"
 #endif /* GOOD_H */

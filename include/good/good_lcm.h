@@ -20,7 +20,7 @@
  * | GOOD_DIAG         | good_msg.diag_t    | per-frame counters, stage timings, dropped-input reasons |
  *
  * Two layers:
- *  - good_collector_*: frame assembly, no LCM involved (the 3D message of a
+ *  - good_lcm_collector_*: frame assembly, no LCM involved (the 3D message of a
  *    sweep, the 2D messages within a time window per camera, the sweep's
  *    points; a timeout instead of blocking on a missing camera; late,
  *    duplicate and out-of-order inputs counted; fixed memory).
@@ -37,7 +37,7 @@
  * themselves are checked, and counted, by good_fuser_step (drop_3d_invalid...).
  *
  * No heap call after init: the decode target is a scratch area inside
- * good_lcm_io_t, the frame storage is inside good_collector_t, the points
+ * good_lcm_io_t, the frame storage is inside good_lcm_collector_t, the points
  * storage is the caller's workspace. This header includes no LCM header; the
  * lcm_t is passed as `void *`.
  */
@@ -45,7 +45,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_types.h"
 
 #ifdef __cplusplus
@@ -89,7 +89,7 @@ typedef enum good_emit_reason {
     GOOD_EMIT_COMPLETE = 0, /**< every camera and (if started) every points chunk came */
     GOOD_EMIT_TIMEOUT = 1,  /**< timeout_us after the 3D message: fused with what came */
     GOOD_EMIT_FORCED = 2,   /**< all pending slots in use: the oldest goes out with what came */
-    GOOD_EMIT_FLUSH = 3     /**< good_collector_flush (end of a log) */
+    GOOD_EMIT_FLUSH = 3     /**< good_lcm_collector_flush (end of a log) */
 } good_emit_reason_t;
 
 /** Ingest counters (running totals; every dropped input ends in one of them). After the last flush:
@@ -105,7 +105,7 @@ typedef struct good_lcm_counters {
     uint64_t drop_duplicate;       /**< a second 3D message of a sweep (or of another sweep with a pending sweep's time), a second 2D of a camera for a frame, a repeated chunk */
     uint64_t n_out_of_order;       /**< accepted although older than the newest pending frame */
     uint64_t drop_unmatched_2d;    /**< 2D messages that no sweep claimed (evicted from the queue, or left in it at
-                                        the end of input: good_collector_flush) */
+                                        the end of input: good_lcm_collector_flush) */
     uint64_t drop_overflow;        /**< pending frames evicted unfused (push without pop) */
     uint64_t drop_points_orphan;   /**< points of a sweep whose 3D message never came */
     uint64_t drop_capacity;        /**< boxes over GOOD_MAX_BOXES_3D / _2D in one message (the lowest scores) */
@@ -122,7 +122,7 @@ typedef struct good_lcm_counters {
 } good_lcm_counters_t;
 
 /** Frame assembly parameters. */
-typedef struct good_collector_config {
+typedef struct good_lcm_collector_config {
     uint8_t n_cameras;      /**< cameras expected per frame, 0..GOOD_MAX_CAMERAS */
     int64_t window_us;      /**< a 2D message belongs to a sweep when |t_2d + offset - t_3d| <= this (us), >= 0 */
     int64_t cam_offset_us[GOOD_MAX_CAMERAS]; /**< per-camera time offset added to t_2d (us) */
@@ -132,18 +132,18 @@ typedef struct good_collector_config {
     int64_t resync_us;      /**< a 3D message older than the last emitted sweep by more than this (us) is the sensor
                                  clock jumping back: the pending inputs are dropped (counted), the collector starts
                                  over from it (n_time_resets). Within it, such a message is late. 0: never; >= 0 */
-} good_collector_config_t;
+} good_lcm_collector_config_t;
 
 /** A 2D message as stored (one camera, one image). */
-typedef struct good_collector_img {
+typedef struct good_lcm_collector_img {
     int64_t t_us;
     uint16_t n;
     bool used;
     good_box2d_t box[GOOD_MAX_BOXES_2D];
-} good_collector_img_t;
+} good_lcm_collector_img_t;
 
 /** One pending frame. */
-typedef struct good_collector_slot {
+typedef struct good_lcm_collector_slot {
     bool open;                  /**< in use */
     bool has3d;                 /**< its 3D message came */
     int64_t sweep_id;
@@ -159,61 +159,61 @@ typedef struct good_collector_slot {
     uint32_t n_points_total;    /**< announced */
     uint32_t n_points;          /**< stored in this slot's workspace region (may have gaps until complete) */
     uint32_t n_points_dropped;  /**< invalid or beyond max_points */
-} good_collector_slot_t;
+} good_lcm_collector_slot_t;
 
 /** What came with an emitted frame. */
-typedef struct good_collector_info {
+typedef struct good_lcm_collector_info {
     int64_t sweep_id;
     uint32_t cameras_present;   /**< bit c: camera c delivered */
     uint8_t reason;             /**< good_emit_reason_t */
     bool points_complete;       /**< the frame's points are the whole scan (false: no points or incomplete) */
-} good_collector_info_t;
+} good_lcm_collector_info_t;
 
 /** The collector (transparent for static placement). */
-typedef struct good_collector {
+typedef struct good_lcm_collector {
     /* ---- internal: do not access; layout may change ---- */
-    const good_collector_config_t *cfg;
+    const good_lcm_collector_config_t *cfg;
     float *points;              /**< workspace: n_slots regions of max_points x 4 floats */
-    good_collector_slot_t slot[GOOD_LCM_MAX_SLOTS];
-    good_collector_img_t queue[GOOD_MAX_CAMERAS][GOOD_LCM_CAM_QUEUE];
+    good_lcm_collector_slot_t slot[GOOD_LCM_MAX_SLOTS];
+    good_lcm_collector_img_t queue[GOOD_MAX_CAMERAS][GOOD_LCM_CAM_QUEUE];
     bool have_emitted;
     int64_t last_t_us;          /**< sweep time of the last emitted frame */
     int64_t last_sweep_id;
     good_lcm_counters_t cnt;
-} good_collector_t;
+} good_lcm_collector_t;
 
 /** Bytes of points workspace for a config (n_slots regions of max_points x 4 floats). */
-#define GOOD_COLLECTOR_WORKSPACE_BYTES(n_slots, max_points) ((size_t)(n_slots) * (size_t)(max_points) * 16u)
+#define GOOD_LCM_COLLECTOR_WORKSPACE_BYTES(n_slots, max_points) ((size_t)(n_slots) * (size_t)(max_points) * 16u)
 
 /** @brief Defaults: 1 camera, window 50 ms, offsets 0, timeout 80 ms, 2 slots, 131072 points, resync 1 s. */
-void good_collector_config_default(good_collector_config_t *cfg);
-/** @brief Bytes of workspace good_collector_init needs for cfg. */
-size_t good_collector_workspace_bytes(const good_collector_config_t *cfg);
+void good_lcm_collector_config_default(good_lcm_collector_config_t *cfg);
+/** @brief Bytes of workspace good_lcm_collector_init needs for cfg. */
+size_t good_lcm_collector_workspace_bytes(const good_lcm_collector_config_t *cfg);
 /**
  * @brief Check the config (kept by pointer) and start empty.
- * @param[in] workspace  float-aligned, good_collector_workspace_bytes(cfg) bytes (NULL if 0)
+ * @param[in] workspace  float-aligned, good_lcm_collector_workspace_bytes(cfg) bytes (NULL if 0)
  * @return GOOD_OK, GOOD_ERR_INVAL (config), GOOD_ERR_WORKSPACE (too small)
  */
-good_status_t good_collector_init(good_collector_t *c, const good_collector_config_t *cfg, void *workspace,
+good_status_t good_lcm_collector_init(good_lcm_collector_t *c, const good_lcm_collector_config_t *cfg, void *workspace,
                                   size_t workspace_bytes);
 /** @brief Forget every pending input and the counters (the config and workspace stay). */
-void good_collector_reset(good_collector_t *c);
+void good_lcm_collector_reset(good_lcm_collector_t *c);
 
 /**
  * @brief The 3D boxes of sweep `sweep_id` at sweep time t_us, received at rx_us.
  * @return GOOD_OK; GOOD_NOTE_TRUNCATED when n > GOOD_MAX_BOXES_3D (the highest scores kept, the rest
  *         counted in drop_capacity); GOOD_ERR_RANGE for a late or duplicate message (counted, dropped).
  */
-good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64_t sweep_id,
+good_status_t good_lcm_collector_push_det3d(good_lcm_collector_t *c, int64_t t_us, int64_t sweep_id,
                                         const good_box3d_t *boxes, size_t n, int64_t rx_us);
 /** @brief The 2D boxes of camera `camera` taken at t_us. GOOD_ERR_RANGE: unknown camera, late or duplicate. */
-good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int64_t t_us,
+good_status_t good_lcm_collector_push_det2d(good_lcm_collector_t *c, uint8_t camera, int64_t t_us,
                                         const good_box2d_t *boxes, size_t n, int64_t rx_us);
 /**
  * @brief Points [chunk * GOOD_LCM_CHUNK_POINTS, + n) of scan sweep_id (xyzi, stride 4).
  * Non-finite points are dropped (counted). GOOD_ERR_RANGE: bad indices, late or duplicate chunk.
  */
-good_status_t good_collector_push_points(good_collector_t *c, int64_t t_us, int64_t sweep_id, uint32_t n_total,
+good_status_t good_lcm_collector_push_points(good_lcm_collector_t *c, int64_t t_us, int64_t sweep_id, uint32_t n_total,
                                          uint16_t chunk, uint16_t n_chunks, const float *xyzi, size_t n,
                                          int64_t rx_us);
 /**
@@ -223,14 +223,14 @@ good_status_t good_collector_push_points(good_collector_t *c, int64_t t_us, int6
  * @param[out] info   may be NULL
  * @param[out] ready  true when a frame was written
  */
-good_status_t good_collector_pop(good_collector_t *c, int64_t now_us, good_frame_t *frame,
-                                 good_collector_info_t *info, bool *ready);
+good_status_t good_lcm_collector_pop(good_lcm_collector_t *c, int64_t now_us, good_frame_t *frame,
+                                 good_lcm_collector_info_t *info, bool *ready);
 /** @brief Like pop, but any pending frame with its 3D message is ready (end of input). When none is left, the
  *         2D messages still queued are counted in drop_unmatched_2d and points-only scans in drop_points_orphan. */
-good_status_t good_collector_flush(good_collector_t *c, good_frame_t *frame, good_collector_info_t *info,
+good_status_t good_lcm_collector_flush(good_lcm_collector_t *c, good_frame_t *frame, good_lcm_collector_info_t *info,
                                    bool *ready);
 /** @brief The running counters. */
-const good_lcm_counters_t *good_collector_counters(const good_collector_t *c);
+const good_lcm_counters_t *good_lcm_collector_counters(const good_lcm_collector_t *c);
 
 /** Channels of the LCM binding (NULL fields take the GOOD_LCM_CH_* defaults). */
 typedef struct good_lcm_io_config {
@@ -241,7 +241,7 @@ typedef struct good_lcm_io_config {
 typedef struct good_lcm_io {
     /* ---- internal: do not access; layout may change ---- */
     good_lcm_io_config_t cfg;
-    good_collector_t *col;
+    good_lcm_collector_t *col;
     union {
         int64_t align_i;
         double align_d;
@@ -259,7 +259,7 @@ typedef struct good_lcm_io {
 /** @brief Defaults: the GOOD_LCM_CH_* channel names. */
 void good_lcm_io_config_default(good_lcm_io_config_t *cfg);
 /** @brief Bind to a collector (which receives the decoded inputs). The config is copied. */
-good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cfg, good_collector_t *col);
+good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cfg, good_lcm_collector_t *col);
 
 /**
  * @brief Decode and validate one raw LCM payload of `channel` received at rx_us, and give it to the
@@ -281,8 +281,8 @@ int64_t good_lcm_io_take_decode_us(good_lcm_io_t *io);
 /** Diagnostics of one frame (good_lcm_io_encode_diag). */
 typedef struct good_lcm_diag {
     int64_t t_us, sweep_id;
-    const good_collector_info_t *info;
-    const good_fuse_stats_t *stats;
+    const good_lcm_collector_info_t *info;
+    const good_fuser_stats_t *stats;
     uint32_t n_points;
     int64_t t_decode_us, t_encode_us;
     int64_t rx_gaps;            /**< transport drops the caller saw (sweep id gaps), -1 unknown */
@@ -333,6 +333,34 @@ good_status_t good_lcm_decode_objects(const void *data, size_t len, void *scratc
 /** @brief Decode a diag_t payload into its first fields (for checks): n_out, drop counters. */
 good_status_t good_lcm_decode_diag_counts(const void *data, size_t len, void *scratch, int64_t *sweep_id,
                                           int32_t *n_out, int64_t *drop_invalid, int64_t *n_timeout);
+
+/*
+ * Compatibility: the frame collector's earlier names (good_collector_*, GOOD_COLLECTOR_*). Every public
+ * name of this header is good_lcm_* / GOOD_LCM_* now; GOOD_NO_COMPAT_NAMES drops the old spellings.
+ */
+#ifndef GOOD_NO_COMPAT_NAMES
+#define GOOD_COLLECTOR_WORKSPACE_BYTES GOOD_LCM_COLLECTOR_WORKSPACE_BYTES
+#define good_collector good_lcm_collector
+#define good_collector_config good_lcm_collector_config
+#define good_collector_config_default good_lcm_collector_config_default
+#define good_collector_config_t good_lcm_collector_config_t
+#define good_collector_counters good_lcm_collector_counters
+#define good_collector_flush good_lcm_collector_flush
+#define good_collector_img good_lcm_collector_img
+#define good_collector_img_t good_lcm_collector_img_t
+#define good_collector_info good_lcm_collector_info
+#define good_collector_info_t good_lcm_collector_info_t
+#define good_collector_init good_lcm_collector_init
+#define good_collector_pop good_lcm_collector_pop
+#define good_collector_push_det2d good_lcm_collector_push_det2d
+#define good_collector_push_det3d good_lcm_collector_push_det3d
+#define good_collector_push_points good_lcm_collector_push_points
+#define good_collector_reset good_lcm_collector_reset
+#define good_collector_slot good_lcm_collector_slot
+#define good_collector_slot_t good_lcm_collector_slot_t
+#define good_collector_t good_lcm_collector_t
+#define good_collector_workspace_bytes good_lcm_collector_workspace_bytes
+#endif /* GOOD_NO_COMPAT_NAMES */
 
 #ifdef __cplusplus
 }

@@ -484,7 +484,7 @@ bool good_add_overlap(const good_box3d_t *a, const good_box3d_t *b, float shrink
     ccd.max_iterations = max_iterations;
     /* GJK, not MPR: libccd 2.1's MPR portal loops have no iteration bound
      * (max_iterations is read by GJK only), and ccdMPRIntersect never
-     * returned on a garbage frame of test_pipeline; GJK stops after
+     * returned on a garbage frame of test_fuser; GJK stops after
      * max_iterations. Both allocate nothing. */
     return ccdGJKIntersect(&ba, &bb, &ccd) != 0;
 }

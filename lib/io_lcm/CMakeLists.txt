@@ -29,5 +29,6 @@ if(GOOD_FUZZ)
   target_compile_options(good_lcm_types PRIVATE -fno-sanitize-coverage=trace-cmp)
 endif()
 
-good_stage(io_lcm SOURCES collector.c io_lcm.c DEPS good_lcm_types PkgConfig::LCM m)
-target_link_libraries(good_io_lcm PUBLIC good_pipeline PkgConfig::LCM PRIVATE good_lcm_types)
+good_stage(lcm SOURCES collector.c io_lcm.c DEPS good_lcm_types PkgConfig::LCM m)
+target_link_libraries(good_lcm PUBLIC good_fuser PkgConfig::LCM PRIVATE good_lcm_types)
+add_library(good::io_lcm ALIAS good_lcm) # the earlier name of good::lcm

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Frame assembly (good_collector_*): no LCM here, only the rules.
+ * Frame assembly (good_lcm_collector_*): no LCM here, only the rules.
  *
  * A slot is a pending frame, keyed by sweep id; it is opened by the sweep's
  * 3D message or by its first points chunk. 2D messages are matched by time:
@@ -16,7 +16,7 @@
 #include "good/good_lcm.h"
 #include "good_core_internal.h"
 
-void good_collector_config_default(good_collector_config_t *cfg)
+void good_lcm_collector_config_default(good_lcm_collector_config_t *cfg)
 {
     uint8_t c;
     GOOD_ASSERT(cfg != NULL);
@@ -35,12 +35,12 @@ void good_collector_config_default(good_collector_config_t *cfg)
     cfg->resync_us = 1000000;
 }
 
-size_t good_collector_workspace_bytes(const good_collector_config_t *cfg)
+size_t good_lcm_collector_workspace_bytes(const good_lcm_collector_config_t *cfg)
 {
-    return cfg == NULL ? 0u : GOOD_COLLECTOR_WORKSPACE_BYTES(cfg->n_slots, cfg->max_points);
+    return cfg == NULL ? 0u : GOOD_LCM_COLLECTOR_WORKSPACE_BYTES(cfg->n_slots, cfg->max_points);
 }
 
-good_status_t good_collector_init(good_collector_t *c, const good_collector_config_t *cfg, void *workspace,
+good_status_t good_lcm_collector_init(good_lcm_collector_t *c, const good_lcm_collector_config_t *cfg, void *workspace,
                                   size_t workspace_bytes)
 {
     GOOD_ASSERT_OR_RETURN(c != NULL && cfg != NULL, GOOD_ERR_INVAL);
@@ -50,8 +50,8 @@ good_status_t good_collector_init(good_collector_t *c, const good_collector_conf
         cfg->max_points > (uint32_t)GOOD_LCM_MAX_CHUNKS * GOOD_LCM_CHUNK_POINTS || cfg->resync_us < 0) {
         return GOOD_ERR_INVAL;
     }
-    if (good_collector_workspace_bytes(cfg) > 0u &&
-        (workspace == NULL || workspace_bytes < good_collector_workspace_bytes(cfg) ||
+    if (good_lcm_collector_workspace_bytes(cfg) > 0u &&
+        (workspace == NULL || workspace_bytes < good_lcm_collector_workspace_bytes(cfg) ||
          ((uintptr_t)workspace % sizeof(float)) != 0u)) {
         return GOOD_ERR_WORKSPACE;
     }
@@ -60,9 +60,9 @@ good_status_t good_collector_init(good_collector_t *c, const good_collector_conf
     return GOOD_OK;
 }
 
-void good_collector_reset(good_collector_t *c)
+void good_lcm_collector_reset(good_lcm_collector_t *c)
 {
-    const good_collector_config_t *cfg;
+    const good_lcm_collector_config_t *cfg;
     float *pts;
     if (c == NULL) {
         return;
@@ -74,7 +74,7 @@ void good_collector_reset(good_collector_t *c)
     c->points = pts;
 }
 
-const good_lcm_counters_t *good_collector_counters(const good_collector_t *c)
+const good_lcm_counters_t *good_lcm_collector_counters(const good_lcm_collector_t *c)
 {
     return c == NULL ? NULL : &c->cnt;
 }
@@ -84,7 +84,7 @@ static int64_t abs64(int64_t v)
     return v < 0 ? -v : v;
 }
 
-static good_collector_slot_t *find_slot(good_collector_t *c, int64_t sweep_id)
+static good_lcm_collector_slot_t *find_slot(good_lcm_collector_t *c, int64_t sweep_id)
 {
     uint8_t s;
     for (s = 0; s < c->cfg->n_slots; s++) {
@@ -95,7 +95,7 @@ static good_collector_slot_t *find_slot(good_collector_t *c, int64_t sweep_id)
     return NULL;
 }
 
-static size_t slot_index(const good_collector_t *c, const good_collector_slot_t *sl)
+static size_t slot_index(const good_lcm_collector_t *c, const good_lcm_collector_slot_t *sl)
 {
     return (size_t)(sl - c->slot);
 }
@@ -110,12 +110,12 @@ static uint32_t popcount32(uint32_t v)
 }
 
 /* A free slot; when there is none, the oldest is evicted unfused (counted). */
-static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
+static good_lcm_collector_slot_t *open_slot(good_lcm_collector_t *c, int64_t sweep_id)
 {
-    good_collector_slot_t *free_sl = NULL, *oldest = NULL;
+    good_lcm_collector_slot_t *free_sl = NULL, *oldest = NULL;
     uint8_t s;
     for (s = 0; s < c->cfg->n_slots; s++) {
-        good_collector_slot_t *sl = &c->slot[s];
+        good_lcm_collector_slot_t *sl = &c->slot[s];
         if (!sl->open) {
             if (free_sl == NULL) {
                 free_sl = sl;
@@ -136,7 +136,7 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
     if (free_sl == NULL) { /* not reached: init requires n_slots >= 1 (clang-analyzer) */
         free_sl = &c->slot[0];
     }
-    memset(free_sl, 0, offsetof(good_collector_slot_t, box3d));
+    memset(free_sl, 0, offsetof(good_lcm_collector_slot_t, box3d));
     free_sl->open = true;
     free_sl->sweep_id = sweep_id;
     free_sl->cam_mask = 0;
@@ -150,7 +150,7 @@ static good_collector_slot_t *open_slot(good_collector_t *c, int64_t sweep_id)
 }
 
 /* Every 2D message still queued is one no sweep will claim (counted). */
-static void drop_queued_2d(good_collector_t *c)
+static void drop_queued_2d(good_lcm_collector_t *c)
 {
     uint8_t cam, q;
     for (cam = 0; cam < c->cfg->n_cameras; cam++) {
@@ -164,11 +164,11 @@ static void drop_queued_2d(good_collector_t *c)
 }
 
 /* The sensor clock jumped back: every pending input is of the old timeline (dropped, counted). */
-static void time_reset(good_collector_t *c)
+static void time_reset(good_lcm_collector_t *c)
 {
     uint8_t s;
     for (s = 0; s < c->cfg->n_slots; s++) {
-        good_collector_slot_t *sl = &c->slot[s];
+        good_lcm_collector_slot_t *sl = &c->slot[s];
         if (sl->open) {
             if (sl->has3d) {
                 c->cnt.drop_overflow++;
@@ -184,7 +184,7 @@ static void time_reset(good_collector_t *c)
     c->cnt.n_time_resets++;
 }
 
-static bool is_late(const good_collector_t *c, int64_t t_us)
+static bool is_late(const good_lcm_collector_t *c, int64_t t_us)
 {
     return c->have_emitted && t_us <= c->last_t_us;
 }
@@ -221,7 +221,7 @@ static void keep_top_2d(good_box2d_t *dst, const good_box2d_t *src, size_t n, si
     }
 }
 
-static void attach_2d(good_collector_t *c, good_collector_slot_t *sl, uint8_t cam, const good_box2d_t *boxes,
+static void attach_2d(good_lcm_collector_t *c, good_lcm_collector_slot_t *sl, uint8_t cam, const good_box2d_t *boxes,
                       size_t n)
 {
     const size_t k = n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D;
@@ -237,10 +237,10 @@ static void attach_2d(good_collector_t *c, good_collector_slot_t *sl, uint8_t ca
     sl->cam_mask |= 1u << cam;
 }
 
-good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64_t sweep_id,
+good_status_t good_lcm_collector_push_det3d(good_lcm_collector_t *c, int64_t t_us, int64_t sweep_id,
                                         const good_box3d_t *boxes, size_t n, int64_t rx_us)
 {
-    good_collector_slot_t *sl;
+    good_lcm_collector_slot_t *sl;
     size_t k;
     uint8_t cam;
     GOOD_ASSERT_OR_RETURN(c != NULL && c->cfg != NULL && (boxes != NULL || n == 0u), GOOD_ERR_INVAL);
@@ -267,7 +267,7 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
         bool newer = false;
         uint8_t s;
         for (s = 0; s < c->cfg->n_slots; s++) {
-            const good_collector_slot_t *o = &c->slot[s];
+            const good_lcm_collector_slot_t *o = &c->slot[s];
             if (o->open && o->has3d && o->t_us == t_us) {
                 c->cnt.drop_duplicate++;
                 return GOOD_ERR_RANGE;
@@ -296,11 +296,11 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
     sl->n3 = (uint16_t)k;
     /* claim the queued 2D message nearest in time, per camera */
     for (cam = 0; cam < c->cfg->n_cameras; cam++) {
-        good_collector_img_t *best = NULL;
+        good_lcm_collector_img_t *best = NULL;
         int64_t best_d = 0;
         uint8_t q;
         for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
-            good_collector_img_t *im = &c->queue[cam][q];
+            good_lcm_collector_img_t *im = &c->queue[cam][q];
             int64_t d;
             if (!im->used) {
                 continue;
@@ -320,13 +320,13 @@ good_status_t good_collector_push_det3d(good_collector_t *c, int64_t t_us, int64
     return k < n ? GOOD_NOTE_TRUNCATED : GOOD_OK;
 }
 
-good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int64_t t_us,
+good_status_t good_lcm_collector_push_det2d(good_lcm_collector_t *c, uint8_t camera, int64_t t_us,
                                         const good_box2d_t *boxes, size_t n, int64_t rx_us)
 {
-    good_collector_slot_t *best = NULL;
+    good_lcm_collector_slot_t *best = NULL;
     int64_t best_d = 0, t;
     uint8_t s, q;
-    good_collector_img_t *slot_q = NULL;
+    good_lcm_collector_img_t *slot_q = NULL;
     (void)rx_us;
     GOOD_ASSERT_OR_RETURN(c != NULL && c->cfg != NULL && (boxes != NULL || n == 0u), GOOD_ERR_INVAL);
     c->cnt.rx_messages++;
@@ -340,7 +340,7 @@ good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int
         return GOOD_ERR_RANGE;
     }
     for (s = 0; s < c->cfg->n_slots; s++) {
-        good_collector_slot_t *sl = &c->slot[s];
+        good_lcm_collector_slot_t *sl = &c->slot[s];
         int64_t d;
         if (!sl->open || !sl->has3d) {
             continue;
@@ -366,7 +366,7 @@ good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int
     }
     /* wait for the sweep: a free queue entry, else evict the oldest */
     for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
-        good_collector_img_t *im = &c->queue[camera][q];
+        good_lcm_collector_img_t *im = &c->queue[camera][q];
         if (im->used && im->t_us == t_us) {
             c->cnt.drop_duplicate++;
             return GOOD_ERR_RANGE;
@@ -396,11 +396,11 @@ good_status_t good_collector_push_det2d(good_collector_t *c, uint8_t camera, int
     return n > GOOD_MAX_BOXES_2D ? GOOD_NOTE_TRUNCATED : GOOD_OK;
 }
 
-good_status_t good_collector_push_points(good_collector_t *c, int64_t t_us, int64_t sweep_id, uint32_t n_total,
+good_status_t good_lcm_collector_push_points(good_lcm_collector_t *c, int64_t t_us, int64_t sweep_id, uint32_t n_total,
                                          uint16_t chunk, uint16_t n_chunks, const float *xyzi, size_t n,
                                          int64_t rx_us)
 {
-    good_collector_slot_t *sl;
+    good_lcm_collector_slot_t *sl;
     float *dst;
     size_t i, first, kept = 0;
     (void)rx_us;
@@ -458,14 +458,14 @@ good_status_t good_collector_push_points(good_collector_t *c, int64_t t_us, int6
     return GOOD_OK;
 }
 
-static bool points_complete(const good_collector_slot_t *sl)
+static bool points_complete(const good_lcm_collector_slot_t *sl)
 {
     const uint64_t all = sl->n_chunks >= 64u ? ~(uint64_t)0 : (((uint64_t)1u << sl->n_chunks) - 1u);
     return sl->n_chunks > 0u && sl->chunk_mask == all;
 }
 
-static void emit(good_collector_t *c, good_collector_slot_t *sl, uint8_t reason, good_frame_t *frame,
-                 good_collector_info_t *info)
+static void emit(good_lcm_collector_t *c, good_lcm_collector_slot_t *sl, uint8_t reason, good_frame_t *frame,
+                 good_lcm_collector_info_t *info)
 {
     const uint32_t want = c->cfg->n_cameras >= 32u ? 0xffffffffu : ((1u << c->cfg->n_cameras) - 1u);
     uint8_t cam, missing = 0;
@@ -523,7 +523,7 @@ static void emit(good_collector_t *c, good_collector_slot_t *sl, uint8_t reason,
     for (cam = 0; cam < c->cfg->n_cameras; cam++) {
         uint8_t q;
         for (q = 0; q < GOOD_LCM_CAM_QUEUE; q++) {
-            good_collector_img_t *im = &c->queue[cam][q];
+            good_lcm_collector_img_t *im = &c->queue[cam][q];
             if (im->used && im->t_us + c->cfg->cam_offset_us[cam] < sl->t_us - c->cfg->window_us) {
                 im->used = false;
                 c->cnt.drop_unmatched_2d++;
@@ -534,7 +534,7 @@ static void emit(good_collector_t *c, good_collector_slot_t *sl, uint8_t reason,
     {
         uint8_t s;
         for (s = 0; s < c->cfg->n_slots; s++) {
-            good_collector_slot_t *o = &c->slot[s];
+            good_lcm_collector_slot_t *o = &c->slot[s];
             if (o->open && !o->has3d && o->t_us <= sl->t_us) {
                 o->open = false;
                 c->cnt.drop_points_orphan++;
@@ -543,17 +543,17 @@ static void emit(good_collector_t *c, good_collector_slot_t *sl, uint8_t reason,
     }
 }
 
-static good_status_t pop_impl(good_collector_t *c, bool flush, int64_t now_us, good_frame_t *frame,
-                              good_collector_info_t *info, bool *ready)
+static good_status_t pop_impl(good_lcm_collector_t *c, bool flush, int64_t now_us, good_frame_t *frame,
+                              good_lcm_collector_info_t *info, bool *ready)
 {
-    good_collector_slot_t *oldest = NULL;
+    good_lcm_collector_slot_t *oldest = NULL;
     uint8_t s, n_open = 0, reason;
     uint32_t want;
     GOOD_ASSERT_OR_RETURN(ready != NULL, GOOD_ERR_INVAL);
     *ready = false;
     GOOD_ASSERT_OR_RETURN(c != NULL && c->cfg != NULL && frame != NULL, GOOD_ERR_INVAL);
     for (s = 0; s < c->cfg->n_slots; s++) {
-        good_collector_slot_t *sl = &c->slot[s];
+        good_lcm_collector_slot_t *sl = &c->slot[s];
         if (!sl->open) {
             continue;
         }
@@ -592,13 +592,13 @@ static good_status_t pop_impl(good_collector_t *c, bool flush, int64_t now_us, g
     return GOOD_OK;
 }
 
-good_status_t good_collector_pop(good_collector_t *c, int64_t now_us, good_frame_t *frame,
-                                 good_collector_info_t *info, bool *ready)
+good_status_t good_lcm_collector_pop(good_lcm_collector_t *c, int64_t now_us, good_frame_t *frame,
+                                 good_lcm_collector_info_t *info, bool *ready)
 {
     return pop_impl(c, false, now_us, frame, info, ready);
 }
 
-good_status_t good_collector_flush(good_collector_t *c, good_frame_t *frame, good_collector_info_t *info,
+good_status_t good_lcm_collector_flush(good_lcm_collector_t *c, good_frame_t *frame, good_lcm_collector_info_t *info,
                                    bool *ready)
 {
     return pop_impl(c, true, 0, frame, info, ready);

@@ -59,7 +59,7 @@ void good_lcm_io_config_default(good_lcm_io_config_t *cfg)
     cfg->ch_diag = GOOD_LCM_CH_DIAG;
 }
 
-good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cfg, good_collector_t *col)
+good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cfg, good_lcm_collector_t *col)
 {
     good_lcm_io_config_t d;
     GOOD_ASSERT_OR_RETURN(io != NULL && col != NULL && col->cfg != NULL, GOOD_ERR_INVAL);
@@ -202,7 +202,7 @@ good_status_t good_lcm_io_ingest(good_lcm_io_t *io, const char *channel, const v
             }
             io->t_decode_us += now(io) - t0;
             /* over GOOD_MAX_BOXES_3D (a user capacity below the wire's): the collector keeps the highest scores */
-            return good_collector_push_det3d(io->col, m->det3d.utime, m->det3d.sweep_id, tmp, (size_t)m->det3d.n,
+            return good_lcm_collector_push_det3d(io->col, m->det3d.utime, m->det3d.sweep_id, tmp, (size_t)m->det3d.n,
                                              rx_us);
         }
     } else if (strcmp(channel, io->cfg.ch_det2d) == 0) {
@@ -226,7 +226,7 @@ good_status_t good_lcm_io_ingest(good_lcm_io_t *io, const char *channel, const v
             }
             io->t_decode_us += now(io) - t0;
             /* an unknown camera (>= the collector's n_cameras) is dropped and counted there */
-            return good_collector_push_det2d(io->col, (uint8_t)m->det2d.camera, m->det2d.utime, tmp,
+            return good_lcm_collector_push_det2d(io->col, (uint8_t)m->det2d.camera, m->det2d.utime, tmp,
                                              (size_t)m->det2d.n, rx_us);
         }
     } else if (strcmp(channel, io->cfg.ch_points) == 0) {
@@ -239,7 +239,7 @@ good_status_t good_lcm_io_ingest(good_lcm_io_t *io, const char *channel, const v
         } else {
             io->t_decode_us += now(io) - t0;
             /* the collector checks the chunk indices and the finiteness of each point */
-            return good_collector_push_points(io->col, m->points.utime, m->points.sweep_id,
+            return good_lcm_collector_push_points(io->col, m->points.utime, m->points.sweep_id,
                                               (uint32_t)m->points.n_total, (uint16_t)m->points.chunk,
                                               (uint16_t)m->points.n_chunks, &m->points.xyzi[0][0],
                                               (size_t)m->points.n, rx_us);
@@ -352,7 +352,7 @@ good_status_t good_lcm_io_encode_diag(good_lcm_io_t *io, const good_lcm_diag_t *
 {
     good_msg_diag_t *w;
     const good_lcm_counters_t *c;
-    const good_fuse_stats_t *s;
+    const good_fuser_stats_t *s;
     GOOD_ASSERT_OR_RETURN(io != NULL && d != NULL && data != NULL && len != NULL, GOOD_ERR_INVAL);
     w = (good_msg_diag_t *)(void *)io->scratch.b;
     memset(w, 0, sizeof *w);

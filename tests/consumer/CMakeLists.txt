@@ -2,7 +2,7 @@
 # A user's project: finds the installed good package (tests/check_install.sh installs it) and builds
 # against it: the quick start (good::good); with CONSUMER_NLOPT, tests/test_consumer_nlopt.c linked with
 # the system's NLopt too (and with libgood.so, good::shared, when the package has it); with LCM,
-# a program using good::io_lcm.
+# a program using good::lcm.
 cmake_minimum_required(VERSION 3.20)
 project(good_consumer LANGUAGES C CXX)
 find_package(good 0.1 REQUIRED CONFIG)
@@ -12,8 +12,8 @@ foreach(t good core match ground track can refine add pipeline)
     message(FATAL_ERROR "the installed package has no good::${t}")
   endif()
 endforeach()
-if(good_WITH_LCM AND NOT TARGET good::io_lcm)
-  message(FATAL_ERROR "the installed package was built with LCM but has no good::io_lcm")
+if(good_WITH_LCM AND NOT TARGET good::lcm)
+  message(FATAL_ERROR "the installed package was built with LCM but has no good::lcm")
 endif()
 
 add_executable(consumer ${QUICKSTART})
@@ -37,8 +37,8 @@ if(CONSUMER_NLOPT)
   endif()
 endif()
 
-if(TARGET good::io_lcm)
+if(TARGET good::lcm)
   add_executable(consumer_lcm lcm_consumer.c)
   set_target_properties(consumer_lcm PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-  target_link_libraries(consumer_lcm PRIVATE good::io_lcm)
+  target_link_libraries(consumer_lcm PRIVATE good::lcm)
 endif()

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* A user of the installed LCM binding (good::io_lcm, include/good/good_lcm.h) and of LCM itself:
+/* A user of the installed LCM binding (good::lcm, include/good/good_lcm.h) and of LCM itself:
  * encodes a det3d_t message and hands it to an in-process LCM (memq://). */
 #include <lcm/lcm.h>
 #include <stdio.h>

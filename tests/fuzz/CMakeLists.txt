@@ -5,7 +5,7 @@
 set(GOOD_FUZZ_HARNESSES fuzz_lcm fuzz_assembly fuzz_step)
 foreach(h ${GOOD_FUZZ_HARNESSES})
   add_executable(${h} ${h}.c)
-  target_link_libraries(${h} PRIVATE good_pipeline good_track good_io_lcm m)
+  target_link_libraries(${h} PRIVATE good_fuser good_track good_lcm m)
   target_include_directories(${h} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   good_target_warnings(${h})
   target_compile_options(${h} PRIVATE -fsanitize=fuzzer -Wno-float-equal)
@@ -14,7 +14,7 @@ endforeach()
 
 # The seed writer (a plain program): fuzz-seeds LOG OUTDIR
 add_executable(fuzz-seeds fuzz_seeds.c)
-target_link_libraries(fuzz-seeds PRIVATE good_pipeline good_io_lcm good_lcm_types PkgConfig::LCM m)
+target_link_libraries(fuzz-seeds PRIVATE good_fuser good_lcm good_lcm_types PkgConfig::LCM m)
 target_include_directories(fuzz-seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

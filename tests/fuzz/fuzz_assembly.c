@@ -28,9 +28,9 @@
 
 #define MAX_POINTS 8192u
 
-static good_collector_config_t g_cfg;
-static good_collector_t g_col;
-static float g_ws[GOOD_COLLECTOR_WORKSPACE_BYTES(GOOD_LCM_MAX_SLOTS, MAX_POINTS) / sizeof(float)];
+static good_lcm_collector_config_t g_cfg;
+static good_lcm_collector_t g_col;
+static float g_ws[GOOD_LCM_COLLECTOR_WORKSPACE_BYTES(GOOD_LCM_MAX_SLOTS, MAX_POINTS) / sizeof(float)];
 static good_box3d_t g_b3[256];
 static good_box2d_t g_b2[256];
 static float g_xyzi[GOOD_LCM_CHUNK_POINTS * 4u];
@@ -49,7 +49,7 @@ static uint64_t drops(const good_lcm_counters_t *k)
 
 static void check_push(good_status_t st, const good_lcm_counters_t *before)
 {
-    const good_lcm_counters_t *after = good_collector_counters(&g_col);
+    const good_lcm_counters_t *after = good_lcm_collector_counters(&g_col);
     FZ_CHECK(after->rx_messages == before->rx_messages + 1u);
     if (st == GOOD_ERR_RANGE) {
         FZ_CHECK(drops(after) == drops(before) + 1u);
@@ -59,11 +59,11 @@ static void check_push(good_status_t st, const good_lcm_counters_t *before)
     }
 }
 
-static void check_frame(run_t *r, const good_frame_t *fr, const good_collector_info_t *info)
+static void check_frame(run_t *r, const good_frame_t *fr, const good_lcm_collector_info_t *info)
 {
     size_t i;
     unsigned k;
-    const uint64_t resets = good_collector_counters(&g_col)->n_time_resets;
+    const uint64_t resets = good_lcm_collector_counters(&g_col)->n_time_resets;
     FZ_CHECK(!r->emitted || fr->t_us > r->last_t || resets != r->resets); /* a time reset restarts the order */
     r->resets = resets;
     r->emitted = true;
@@ -92,13 +92,13 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     int64_t rx = 0, t = 1000000, sweep = 0;
     run_t r = {0, false, 0, 0, 0, 0};
     good_frame_t fr;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     bool ready;
     unsigned k;
 
     (void)fz_take(&c, hdr, sizeof hdr);
     (void)fz_take(&c, off, sizeof off);
-    good_collector_config_default(&g_cfg);
+    good_lcm_collector_config_default(&g_cfg);
     g_cfg.n_cameras = (uint8_t)(hdr[0] % 3u);
     g_cfg.n_slots = (uint8_t)(1u + hdr[1] % GOOD_LCM_MAX_SLOTS);
     g_cfg.window_us = (int64_t)hdr[2] * 1000;
@@ -107,10 +107,10 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     g_cfg.cam_offset_us[1] = (int64_t)off[1] * 1000;
     g_cfg.max_points = MAX_POINTS;
     g_cfg.resync_us = (hdr[3] & 1u) ? 0 : 1000000 + (int64_t)hdr[2] * 10000;
-    FZ_CHECK(good_collector_init(&g_col, &g_cfg, g_ws, good_collector_workspace_bytes(&g_cfg)) == GOOD_OK);
+    FZ_CHECK(good_lcm_collector_init(&g_col, &g_cfg, g_ws, good_lcm_collector_workspace_bytes(&g_cfg)) == GOOD_OK);
 
     while (c.left > 0u) {
-        good_lcm_counters_t before = *good_collector_counters(&g_col);
+        good_lcm_counters_t before = *good_lcm_collector_counters(&g_col);
         good_status_t st;
         uint8_t op, n;
         int16_t drx;
@@ -130,7 +130,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
             for (i = 0; i < n; i++) {
                 fz_box3d(&c, &g_b3[i]);
             }
-            st = good_collector_push_det3d(&g_col, t, sweep, g_b3, n, rx);
+            st = good_lcm_collector_push_det3d(&g_col, t, sweep, g_b3, n, rx);
             check_push(st, &before);
             if (st != GOOD_ERR_RANGE) {
                 r.accepted3d++;
@@ -144,7 +144,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
             for (i = 0; i < n; i++) {
                 fz_box2d(&c, &g_b2[i]);
             }
-            st = good_collector_push_det2d(&g_col, (uint8_t)(cam % 4u), t + dt, g_b2, n, rx);
+            st = good_lcm_collector_push_det2d(&g_col, (uint8_t)(cam % 4u), t + dt, g_b2, n, rx);
             check_push(st, &before);
             if (st != GOOD_ERR_RANGE) {
                 r.accepted2d++;
@@ -164,16 +164,16 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
             for (i = 0; i < np && i < GOOD_LCM_CHUNK_POINTS; i++) {
                 (void)fz_take(&c, &g_xyzi[4u * i], 4u * sizeof(float));
             }
-            st = good_collector_push_points(&g_col, t + dt, sweep + ds, n_total, chunk, n_chunks, g_xyzi, np, rx);
+            st = good_lcm_collector_push_points(&g_col, t + dt, sweep + ds, n_total, chunk, n_chunks, g_xyzi, np, rx);
             check_push(st, &before);
             break;
         }
         default:
             ready = false;
             if (op & 4u) {
-                FZ_CHECK(good_collector_flush(&g_col, &fr, &info, &ready) == GOOD_OK);
+                FZ_CHECK(good_lcm_collector_flush(&g_col, &fr, &info, &ready) == GOOD_OK);
             } else {
-                FZ_CHECK(good_collector_pop(&g_col, rx, &fr, &info, &ready) == GOOD_OK);
+                FZ_CHECK(good_lcm_collector_pop(&g_col, rx, &fr, &info, &ready) == GOOD_OK);
             }
             if (ready) {
                 check_frame(&r, &fr, &info);
@@ -183,7 +183,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     }
     for (k = 0; k < 2u * GOOD_LCM_MAX_SLOTS + 1u; k++) {
         ready = false;
-        FZ_CHECK(good_collector_flush(&g_col, &fr, &info, &ready) == GOOD_OK);
+        FZ_CHECK(good_lcm_collector_flush(&g_col, &fr, &info, &ready) == GOOD_OK);
         if (!ready) {
             break;
         }
@@ -191,7 +191,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     }
     FZ_CHECK(!ready);
     {
-        const good_lcm_counters_t *e = good_collector_counters(&g_col);
+        const good_lcm_counters_t *e = good_lcm_collector_counters(&g_col);
         FZ_CHECK(r.accepted3d == e->n_frames + e->drop_overflow);
         FZ_CHECK(r.accepted2d == r.cams_emitted + e->drop_unmatched_2d + e->drop_2d_in_evicted);
     }

@@ -21,10 +21,10 @@
 
 #define MAX_POINTS 8192u
 
-static good_collector_config_t g_ccfg;
-static good_collector_t g_col;
+static good_lcm_collector_config_t g_ccfg;
+static good_lcm_collector_t g_col;
 static good_lcm_io_t g_io;
-static float g_pts[GOOD_COLLECTOR_WORKSPACE_BYTES(2, MAX_POINTS) / sizeof(float)];
+static float g_pts[GOOD_LCM_COLLECTOR_WORKSPACE_BYTES(2, MAX_POINTS) / sizeof(float)];
 static good_lcm_objects_t g_objs, g_objs2;
 static union {
     int64_t a;
@@ -40,10 +40,10 @@ static uint64_t drops(const good_lcm_counters_t *k)
 static void setup(void)
 {
     good_lcm_io_config_t iocfg;
-    good_collector_config_default(&g_ccfg);
+    good_lcm_collector_config_default(&g_ccfg);
     g_ccfg.n_cameras = 2;
     g_ccfg.max_points = MAX_POINTS;
-    FZ_CHECK(good_collector_init(&g_col, &g_ccfg, g_pts, sizeof g_pts) == GOOD_OK);
+    FZ_CHECK(good_lcm_collector_init(&g_col, &g_ccfg, g_pts, sizeof g_pts) == GOOD_OK);
     good_lcm_io_config_default(&iocfg);
     FZ_CHECK(good_lcm_io_init(&g_io, &iocfg, &g_col) == GOOD_OK);
     g_ready = true;
@@ -97,10 +97,10 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
         FZ_CHECK(st == GOOD_OK || st == GOOD_ERR_RANGE);
         return 0;
     }
-    good_collector_reset(&g_col);
-    before = *good_collector_counters(&g_col);
+    good_lcm_collector_reset(&g_col);
+    before = *good_lcm_collector_counters(&g_col);
     st = good_lcm_io_ingest(&g_io, ch[sel], data + 1, size - 1u, 1000);
-    after = good_collector_counters(&g_col);
+    after = good_lcm_collector_counters(&g_col);
     FZ_CHECK(after->rx_messages == before.rx_messages + 1u);
     if (st == GOOD_ERR_RANGE) {
         FZ_CHECK(drops(after) == drops(&before) + 1u);
@@ -110,10 +110,10 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     }
     if (st != GOOD_ERR_RANGE && (sel == 0u || sel == 2u)) {
         good_frame_t fr;
-        good_collector_info_t info;
+        good_lcm_collector_info_t info;
         bool ready = false;
         size_t i;
-        FZ_CHECK(good_collector_flush(&g_col, &fr, &info, &ready) == GOOD_OK);
+        FZ_CHECK(good_lcm_collector_flush(&g_col, &fr, &info, &ready) == GOOD_OK);
         FZ_CHECK(ready == (sel == 0u)); /* points alone are not a frame */
         if (ready) {
             FZ_CHECK(fr.n_boxes3d <= GOOD_MAX_BOXES_3D && fr.n_points <= MAX_POINTS);

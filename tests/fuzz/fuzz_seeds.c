@@ -20,7 +20,7 @@
 
 #include "fuzz_input.h"
 #include "good/good_lcm.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good_msg_det2d_t.h"
 #include "good_msg_det3d_t.h"
 #include "good_msg_points_t.h"
@@ -188,7 +188,7 @@ typedef struct seeds {
 } seeds_t;
 
 /* One assembled frame into the current step seed (3 frames per seed). */
-static void step_frame(seeds_t *sd, const good_frame_t *fr, const good_collector_info_t *info)
+static void step_frame(seeds_t *sd, const good_frame_t *fr, const good_lcm_collector_info_t *info)
 {
     static good_object_t out[GOOD_MAX_OBJECTS];
     size_t k, n_out = 0, stride;
@@ -248,10 +248,10 @@ static void step_frame(seeds_t *sd, const good_frame_t *fr, const good_collector
 
 int main(int argc, char **argv)
 {
-    static good_collector_config_t ccfg;
-    static good_collector_t col;
+    static good_lcm_collector_config_t ccfg;
+    static good_lcm_collector_t col;
     static good_lcm_io_t io;
-    static float ws[GOOD_COLLECTOR_WORKSPACE_BYTES(2, 131072) / sizeof(float)];
+    static float ws[GOOD_LCM_COLLECTOR_WORKSPACE_BYTES(2, 131072) / sizeof(float)];
     static good_fuser_config_t fcfg;
     static good_fuser_t fuser;
     static float fws[1u << 19];
@@ -263,7 +263,7 @@ int main(int argc, char **argv)
     buf_t asmb = {0};
     bool fuser_ready = false, ready;
     good_frame_t fr;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     const uint8_t hdr[6] = {1, 1, 50, 80, 0, 0}; /* 1 camera, 2 slots, window 50 ms, timeout 81 ms */
     seeds_t sd;
 
@@ -281,8 +281,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "fuzz-seeds: cannot open %s\n", argv[1]);
         return 1;
     }
-    good_collector_config_default(&ccfg);
-    if (good_collector_init(&col, &ccfg, ws, sizeof ws) != GOOD_OK) return 1;
+    good_lcm_collector_config_default(&ccfg);
+    if (good_lcm_collector_init(&col, &ccfg, ws, sizeof ws) != GOOD_OK) return 1;
     good_lcm_io_config_default(&iocfg);
     if (good_lcm_io_init(&io, &iocfg, &col) != GOOD_OK) return 1;
     good_fuser_config_default(&fcfg);
@@ -320,11 +320,11 @@ int main(int argc, char **argv)
                 fuser_ready = true;
             }
         }
-        while (fuser_ready && good_collector_pop(&col, rx, &fr, &info, &ready) == GOOD_OK && ready) {
+        while (fuser_ready && good_lcm_collector_pop(&col, rx, &fr, &info, &ready) == GOOD_OK && ready) {
             step_frame(&sd, &fr, &info);
         }
     }
-    while (fuser_ready && good_collector_flush(&col, &fr, &info, &ready) == GOOD_OK && ready) {
+    while (fuser_ready && good_lcm_collector_flush(&col, &fr, &info, &ready) == GOOD_OK && ready) {
         step_frame(&sd, &fr, &info);
     }
     lcm_eventlog_destroy(log);

@@ -6,7 +6,7 @@
  * Findings: a crash or sanitizer report, and any broken invariant:
  *   - init either accepts the calibration or returns an error (no crash);
  *   - step returns GOOD_OK or GOOD_NOTE_TRUNCATED;
- *   - the three accounting identities of good_pipeline.h hold;
+ *   - the three accounting identities of good_fuser.h hold;
  *   - every output object is finite, has sizes > 0, a score in [0, 1], a
  *     known provenance, and refers to an input box that exists;
  *   - the tracker's accounting identity of good_track.h holds.
@@ -18,7 +18,7 @@
 
 #include "fuzz_check.h"
 #include "fuzz_input.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 
 #define WS_FLOATS (1u << 19) /* 2 MB: more than good_fuser_workspace_bytes at the defaults */
@@ -55,12 +55,12 @@ static bool finite_box(const good_box3d_t *b)
            b->size_m[1] > 0.0f && b->size_m[2] > 0.0f && isfinite(b->score);
 }
 
-static void check_stats(const good_fuse_stats_t *s, size_t n_out, size_t n3, const size_t *n2)
+static void check_stats(const good_fuser_stats_t *s, size_t n_out, size_t n3, const size_t *n2)
 {
     FZ_CHECK(s->n_in_3d == n3);
     FZ_CHECK(s->n_in_2d == n2[0] + n2[1]);
     FZ_CHECK(s->n_out == n_out);
-    FZ_CHECK(good_fuse_stats_consistent(s)); /* the identities of good_pipeline.h (tested in test_pipeline) */
+    FZ_CHECK(good_fuser_stats_consistent(s)); /* the identities of good_fuser.h (tested in test_fuser) */
 }
 
 static void check_objects(const good_object_t *o, size_t n, size_t n3, const size_t *n2, bool tracked)
@@ -140,7 +140,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     }
     for (f = 0; f < FZ_STEP_FRAMES && c.left > 0u; f++) {
         good_frame_t fr;
-        good_fuse_stats_t s;
+        good_fuser_stats_t s;
         good_status_t st;
         int32_t dt;
         uint8_t n3, n2[FZ_STEP_CAMS], present;
@@ -177,7 +177,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 
         {
             /* the glue every application runs: fuse, then (track) the tracker */
-            good_fuse_track_result_t res;
+            good_fuser_track_result_t res;
             good_track_stats_t ts;
             st = good_fuser_track_step(&g_fuser, track ? &g_trk : NULL, &fr, NULL, g_out, GOOD_MAX_OBJECTS, g_tout,
                                        GOOD_MAX_OBJECTS + GOOD_MAX_TRACKS, &res, &s, &ts);

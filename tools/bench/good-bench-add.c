@@ -21,7 +21,7 @@
 #include <time.h>
 
 #include "good/good.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "kitti_io.h"
 #include "tool_clock.h"
 
@@ -101,7 +101,7 @@ int main(int argc, char **argv)
         for (i = 0; i < n_scans; i++) {
             const int f = frames[i];
             good_frame_t fr;
-            good_fuse_stats_t s;
+            good_fuser_stats_t s;
             size_t no = 0;
             long k;
             double t0 = now_ms();

@@ -19,7 +19,7 @@
 #include <time.h>
 
 #include "good/good.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "kitti_io.h"
 #include "tool_clock.h"
 
@@ -105,7 +105,7 @@ int main(int argc, char **argv)
             }
             for (f = 0; f < seq[s].n_frames; f++) {
                 good_frame_t fr;
-                good_fuse_stats_t st;
+                good_fuser_stats_t st;
                 size_t no;
                 double t0, t1;
                 memset(&fr, 0, sizeof fr);

@@ -12,9 +12,9 @@ good_cli(good-ground good::ground)            # the ground height at each x y of
 good_cli(good-multicam good::good m)          # the six-camera check on a nuScenes keyframe
 good_cli(good-kitti good::good good_kitti_io good_fuse_cli good_can_out)  # the fusion over a KITTI sequence
 
-if(GOOD_WITH_LCM AND TARGET good_io_lcm)
-  good_cli(kitti2lcm good::io_lcm good_kitti_io)                      # KITTI -> LCM log
+if(GOOD_WITH_LCM AND TARGET good_lcm)
+  good_cli(kitti2lcm good::lcm good_kitti_io)                      # KITTI -> LCM log
   # the fusion over an LCM log; the heap guard for --check, the fault injection for --fault
-  good_cli(good-replay good::good good::io_lcm good_fuse_cli good_can_out good_lcm_fault good_heap_guard)
-  good_cli(lcm2kitti good::good good::io_lcm good_kitti_io)           # LCM log -> KITTI results
+  good_cli(good-replay good::good good::lcm good_fuse_cli good_can_out good_lcm_fault good_heap_guard)
+  good_cli(lcm2kitti good::good good::lcm good_kitti_io)           # LCM log -> KITTI results
 endif()

@@ -19,7 +19,7 @@
 #include <time.h>
 
 #include "good/good.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 #include "fuse_cli.h"
 #include "can_out.h"
@@ -86,7 +86,7 @@ typedef struct totals {
     X(add_duplicate) X(add_capacity) X(n_points_in) X(points_subsampled) X(points_rejected) X(points_decimated) \
     X(n_cameras_missing) X(n_out) X(refine_evals)
 
-static void add_stats(totals_t *t, const good_fuse_stats_t *s)
+static void add_stats(totals_t *t, const good_fuser_stats_t *s)
 {
     int i = 0;
 #define ADD(f) t->v[i++] += s->f;
@@ -238,7 +238,7 @@ int main(int argc, char **argv)
         static good_object_t tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
         const good_object_t *objs = fused;
         good_frame_t fr;
-        good_fuse_stats_t s;
+        good_fuser_stats_t s;
         size_t no = 0, k;
         int64_t t0, t1;
         memset(&fr, 0, sizeof fr);
@@ -262,7 +262,7 @@ int main(int argc, char **argv)
         t0 = tool_clock_us(NULL);
         {
             /* the tracker after the fuser: tracked boxes replace their detections */
-            good_fuse_track_result_t res;
+            good_fuser_track_result_t res;
             good_track_stats_t ts;
             st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, NULL, fused, GOOD_MAX_OBJECTS,
                                        tracked, sizeof tracked / sizeof tracked[0], &res, &s, &ts);

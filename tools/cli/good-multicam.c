@@ -19,7 +19,7 @@
 #include <string.h>
 
 #include "good/good.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 
 #define MAX_GT 256
 
@@ -119,7 +119,7 @@ int main(int argc, char **argv)
     for (t = 0; t < trials; t++) {
         rng_t r = {seed * 0x9e3779b97f4a7c15ull + (unsigned long long)t * 7919ull + 1ull};
         good_frame_t fr;
-        good_fuse_stats_t st;
+        good_fuser_stats_t st;
         size_t n3 = 0, no, k;
         int n2[GOOD_MAX_CAMERAS] = {0}, cams_of[MAX_GT] = {0};
         int matched_to[MAX_GT];

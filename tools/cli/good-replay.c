@@ -35,7 +35,7 @@
 #include <unistd.h>
 
 #include "good/good_lcm.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 #include "can_out.h"
 #include "fuse_cli.h"
@@ -50,8 +50,8 @@ typedef struct replay {
     can_out_t can;          /* --can-log FILE / --can IFACE: the final objects as CAN frames */
     good_fuser_t fuser;
     good_track_state_t tracker;
-    good_collector_config_t ccfg;
-    good_collector_t col;
+    good_lcm_collector_config_t ccfg;
+    good_lcm_collector_t col;
     good_lcm_io_t io;
     void *fuser_ws, *col_ws;
     uint32_t calib_seq;     /* the calibration the fuser was initialised with (0: none yet) */
@@ -67,7 +67,7 @@ typedef struct replay {
     int64_t last_event_ts;
     /* totals */
     uint64_t frames, objects, no_calib, fuse_errors, scans;
-    good_fuse_stats_t tot;   /* a few summed fields */
+    good_fuser_stats_t tot;   /* a few summed fields */
     int64_t t_read, t_decode, t_fuse, t_track, t_encode;
 } replay_t;
 
@@ -113,25 +113,25 @@ static int use_calib(replay_t *r, const good_calib_t *calib, uint32_t seq)
     return 0;
 }
 
-/* The accounting identities of good_pipeline.h for one frame, and its input counts. */
-static bool fuse_identities_hold(const good_fuse_stats_t *s, const good_frame_t *f)
+/* The accounting identities of good_fuser.h for one frame, and its input counts. */
+static bool fuse_identities_hold(const good_fuser_stats_t *s, const good_frame_t *f)
 {
     size_t n2 = 0;
     int c;
     for (c = 0; c < GOOD_MAX_CAMERAS; c++) {
         n2 += f->cam[c].n_boxes;
     }
-    return s->n_in_3d == f->n_boxes3d && s->n_in_2d == n2 && good_fuse_stats_consistent(s);
+    return s->n_in_3d == f->n_boxes3d && s->n_in_2d == n2 && good_fuser_stats_consistent(s);
 }
 
 /* One emitted frame: fuse, the post-fuser steps, encode, write. */
-static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_info_t *info, int64_t ts)
+static int on_frame(replay_t *r, const good_frame_t *f, const good_lcm_collector_info_t *info, int64_t ts)
 {
     static good_object_t fused[GOOD_MAX_OBJECTS];
     static good_object_t tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
     const good_object_t *objs = fused;
-    good_fuse_stats_t s;
-    good_fuse_track_result_t res;
+    good_fuser_stats_t s;
+    good_fuser_track_result_t res;
     good_track_stats_t tst;
     good_lcm_diag_t d;
     const void *data;
@@ -216,16 +216,16 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_collector_inf
 static int drain(replay_t *r, int64_t now, bool flush, int64_t ts)
 {
     good_frame_t f;
-    good_collector_info_t info;
+    good_lcm_collector_info_t info;
     bool ready = true;
     while (ready) {
         if (r->check) {
             good_heap_guard_begin();
         }
         if (flush) {
-            (void)good_collector_flush(&r->col, &f, &info, &ready);
+            (void)good_lcm_collector_flush(&r->col, &f, &info, &ready);
         } else {
-            (void)good_collector_pop(&r->col, now, &f, &info, &ready);
+            (void)good_lcm_collector_pop(&r->col, now, &f, &info, &ready);
         }
         if (r->check) {
             const good_heap_counts_t hc = good_heap_guard_end();
@@ -302,7 +302,7 @@ int main(int argc, char **argv)
     fuse_cli_init(&r->opt, argc, argv);
     can_out_init(&r->can);
     lcm_fault_init(&r->fault);
-    good_collector_config_default(&r->ccfg);
+    good_lcm_collector_config_default(&r->ccfg);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -342,9 +342,9 @@ int main(int argc, char **argv)
     if (r->timings) {
         r->io.clock_us = tool_clock_us;
     }
-    r->col_ws = malloc(good_collector_workspace_bytes(&r->ccfg) + 1u);
-    if (r->col_ws == NULL || (st = good_collector_init(&r->col, &r->ccfg, r->col_ws,
-                                                       good_collector_workspace_bytes(&r->ccfg))) < 0 ||
+    r->col_ws = malloc(good_lcm_collector_workspace_bytes(&r->ccfg) + 1u);
+    if (r->col_ws == NULL || (st = good_lcm_collector_init(&r->col, &r->ccfg, r->col_ws,
+                                                       good_lcm_collector_workspace_bytes(&r->ccfg))) < 0 ||
         (st = good_lcm_io_init(&r->io, NULL, &r->col)) < 0) {
         fprintf(stderr, "good-replay: bad collector settings\n");
         return 2;
@@ -426,7 +426,7 @@ int main(int argc, char **argv)
     lcm_eventlog_destroy(in);
     lcm_eventlog_destroy(r->out);
     {
-        const good_lcm_counters_t *c = good_collector_counters(&r->col);
+        const good_lcm_counters_t *c = good_lcm_collector_counters(&r->col);
         const double wall_s = (double)(tool_clock_us(NULL) - t_start) * 1e-6;
         const double busy = (double)(r->t_read + r->t_decode + r->t_fuse + r->t_track + r->t_encode);
         if (!quiet) {
@@ -458,7 +458,7 @@ int main(int argc, char **argv)
         lcm_fault_print(&r->fault, stderr);
     }
     if (r->check) {
-        const good_lcm_counters_t *c = good_collector_counters(&r->col);
+        const good_lcm_counters_t *c = good_lcm_collector_counters(&r->col);
         const bool ok3 = r->acc3d == c->n_frames + c->drop_overflow;
         const bool ok2 = r->acc2d == r->cams_fused + c->drop_unmatched_2d + c->drop_2d_in_evicted;
         fprintf(stderr,

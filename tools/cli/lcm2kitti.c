@@ -20,7 +20,7 @@
 #include "good/good.h"
 #include "good/good_geometry.h"
 #include "good/good_lcm.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "kitti_io.h"
 
 static good_lcm_objects_t g_objs;
@@ -28,8 +28,8 @@ static union {
     int64_t a;
     unsigned char b[GOOD_LCM_SCRATCH_BYTES];
 } g_scratch;
-static good_collector_config_t g_ccfg;
-static good_collector_t g_col;
+static good_lcm_collector_config_t g_ccfg;
+static good_lcm_collector_t g_col;
 static good_lcm_io_t g_io;
 
 int main(int argc, char **argv)
@@ -61,9 +61,9 @@ int main(int argc, char **argv)
         if (kitti_read_calib(calib_path, &kc) != 0) return 1;
         have_kc = 1;
     }
-    good_collector_config_default(&g_ccfg);
+    good_lcm_collector_config_default(&g_ccfg);
     g_ccfg.max_points = 0;
-    if (good_collector_init(&g_col, &g_ccfg, NULL, 0) < 0 || good_lcm_io_init(&g_io, NULL, &g_col) < 0) return 1;
+    if (good_lcm_collector_init(&g_col, &g_ccfg, NULL, 0) < 0 || good_lcm_io_init(&g_io, NULL, &g_col) < 0) return 1;
     in = lcm_eventlog_create(in_path, "r");
     if (in == NULL) {
         perror(in_path);

@@ -30,7 +30,7 @@ if(TARGET good_can_socket)
 endif()
 good_target_warnings(good_can_out)
 
-if(GOOD_WITH_LCM AND TARGET good_io_lcm)
+if(GOOD_WITH_LCM AND TARGET good_lcm)
   # good-replay --fault: rewrites of the LCM event stream (the generated codec decodes and re-encodes)
   add_library(good_lcm_fault STATIC lcm_fault.c)
   target_include_directories(good_lcm_fault PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,7 +8,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 
 typedef struct fuse_cli {

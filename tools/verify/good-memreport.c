@@ -9,7 +9,7 @@
 
 #include "good/good.h"
 #include "good/good_ground.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 
 #define ROW_CAP(name) printf("| `%s` | %ld |\n", #name, (long)(name))
@@ -34,7 +34,7 @@ int main(void)
     ROW_TYPE(good_camera_t);
     ROW_TYPE(good_calib_t);
     ROW_TYPE(good_object_t);
-    ROW_TYPE(good_fuse_stats_t);
+    ROW_TYPE(good_fuser_stats_t);
     printf("\n| state | bytes |\n|---|---|\n");
     ROW_TYPE(good_match_state_t);
     ROW_TYPE(good_refine_state_t);

@@ -42,7 +42,7 @@
 #include <time.h>
 
 #include "good/good.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good/good_track.h"
 #include "fuse_cli.h"
 #include "heap_guard.h"
@@ -336,9 +336,9 @@ int main(int argc, char **argv)
             for (f = 0; f < q->ks.n_frames; f++) {
                 const good_object_t *objs = fused;
                 good_frame_t fr;
-                good_fuse_stats_t fs;
+                good_fuser_stats_t fs;
                 good_track_stats_t ts;
-                good_fuse_track_result_t res;
+                good_fuser_track_result_t res;
                 size_t no = 0, k;
                 int32_t st32;
                 const int inject = fault != 0 && p == 2 && s == 0 && f == 0;

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "good/good_geometry.h"
-#include "pipeline_internal.h"
+#include "fuser_internal.h"
 
 /* Is 2D box b covered by the projection of one of the objects so far? */
 static bool explained(const good_fuser_t *f, uint8_t c, const good_box2d_t *b, const good_object_t *out, size_t k)
@@ -30,7 +30,7 @@ static bool explained(const good_fuser_t *f, uint8_t c, const good_box2d_t *b, c
 
 /* Unmatched 2D boxes -> added cuboids, appended after out[0..k). Returns the new k. */
 size_t good_fuser_add(good_fuser_t *f, const good_frame_t *in, const good_ground_state_t *ground, size_t n_pts,
-                      size_t pt_stride, good_object_t *out, size_t out_cap, size_t k, good_fuse_stats_t *s)
+                      size_t pt_stride, good_object_t *out, size_t out_cap, size_t k, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     const good_add_config_t *ac = &cfg->add;

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The fuser's ingest (docs/stages/pipeline.md, docs/INPUTS.md): the untrusted input validated once, at
+ * The fuser's ingest (docs/stages/fuser.md, docs/INPUTS.md): the untrusted input validated once, at
  * this boundary, and bounded by the capacities: points subsampled to max_points, 3D and 2D boxes
  * checked, the highest scores kept (good_select_top: highest first, ties in input order), scores
  * normalised, 2D boxes clipped to the image.
@@ -8,10 +8,10 @@
 #include <math.h>
 
 #include "good/good_geometry.h"
-#include "pipeline_internal.h"
+#include "fuser_internal.h"
 
 size_t good_fuser_ingest_points(const good_fuser_config_t *cfg, const good_frame_t *in, size_t *pt_stride,
-                                good_fuse_stats_t *s)
+                                good_fuser_stats_t *s)
 {
     size_t n_pts = 0;
     *pt_stride = 4u;
@@ -26,7 +26,7 @@ size_t good_fuser_ingest_points(const good_fuser_config_t *cfg, const good_frame
 }
 
 /* Validated, capacity-bounded 3D boxes (highest scores kept), scores normalised. */
-size_t good_fuser_ingest_3d(good_fuser_t *f, const good_frame_t *in, good_fuse_stats_t *s)
+size_t good_fuser_ingest_3d(good_fuser_t *f, const good_frame_t *in, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     float top_score[GOOD_MAX_BOXES_3D];
@@ -61,7 +61,7 @@ size_t good_fuser_ingest_3d(good_fuser_t *f, const good_frame_t *in, good_fuse_s
 }
 
 /* Validated 2D boxes of camera c, clipped to the image, highest scores kept. */
-size_t good_fuser_ingest_2d(good_fuser_t *f, uint8_t c, const good_frame_cam_t *fc, good_fuse_stats_t *s)
+size_t good_fuser_ingest_2d(good_fuser_t *f, uint8_t c, const good_frame_cam_t *fc, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     const good_camera_t *cam = &f->calib.cam[c];

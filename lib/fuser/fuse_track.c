@@ -3,13 +3,13 @@
  * application, in one place. */
 #include <string.h>
 
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "good_core_internal.h"
 
 /* The tracker over the fused objects; res says what became of them. */
 static void track_fused(good_fuser_t *f, good_track_state_t *tracker, const good_frame_t *in,
                         const good_pose3_t *T_fixed_lidar, good_object_t *fused, good_object_t *tracked,
-                        size_t tracked_cap, good_fuse_track_result_t *res, good_track_stats_t *tstats)
+                        size_t tracked_cap, good_fuser_track_result_t *res, good_track_stats_t *tstats)
 {
     int64_t (*const clock_us)(void *ctx) = f->cfg->clock_us;
     const int64_t t0 = (clock_us != NULL) ? clock_us(f->cfg->clock_ctx) : 0;
@@ -28,8 +28,8 @@ static void track_fused(good_fuser_t *f, good_track_state_t *tracker, const good
 
 good_status_t good_fuser_track_step(good_fuser_t *f, good_track_state_t *tracker, const good_frame_t *in,
                                     const good_pose3_t *T_fixed_lidar, good_object_t *fused, size_t fused_cap,
-                                    good_object_t *tracked, size_t tracked_cap, good_fuse_track_result_t *res,
-                                    good_fuse_stats_t *fstats, good_track_stats_t *tstats)
+                                    good_object_t *tracked, size_t tracked_cap, good_fuser_track_result_t *res,
+                                    good_fuser_stats_t *fstats, good_track_stats_t *tstats)
 {
     size_t n_fused = 0u;
     good_status_t st;

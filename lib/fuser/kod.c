@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The fuser's keep-or-delete (docs/stages/pipeline.md): an unmatched 3D box below its class's
+ * The fuser's keep-or-delete (docs/stages/fuser.md): an unmatched 3D box below its class's
  * kod_threshold is deleted where a present camera that reports its class could have confirmed it (its
  * centre in the image, its projection tall enough and not hidden behind matched boxes); else kept.
  */
@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "good/good_geometry.h"
-#include "pipeline_internal.h"
+#include "fuser_internal.h"
 
 /* Share of rectangle r (in camera c) covered by the rectangles of matched
  * boxes nearer to that camera than depth w (matched boxes are confirmed
@@ -81,7 +81,7 @@ static bool confirmable(const good_fuser_t *f, const good_frame_t *in, size_t n3
 }
 
 size_t good_fuser_kod(const good_fuser_t *f, const good_frame_t *in, size_t n3, good_object_t *out, size_t out_cap,
-                      size_t k, good_fuse_stats_t *s)
+                      size_t k, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     size_t n = k;

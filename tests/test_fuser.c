@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "good/good_geometry.h"
-#include "good/good_pipeline.h"
+#include "good/good_fuser.h"
 #include "heap_guard.h"
 
 /* camera 0 looks along LiDAR +x, camera 1 45 degrees to the left; 700 px focal, 1240 x 380 */
@@ -69,7 +69,7 @@ static good_box2d_t seen(int cam, const good_box3d_t *b)
     return r;
 }
 
-static void check_identity(const good_fuse_stats_t *s)
+static void check_identity(const good_fuser_stats_t *s)
 {
     assert_int_equal(s->n_in_3d, s->drop_3d_invalid + s->drop_3d_class + s->drop_3d_capacity + s->n_refined +
                                      s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_deleted + s->drop_3d_output);
@@ -79,22 +79,22 @@ static void check_identity(const good_fuse_stats_t *s)
                                             s->add_horizon + s->add_no_points + s->add_duplicate + s->add_capacity);
     assert_int_equal(s->n_out, s->n_refined + s->n_matched_unrefined + s->n_refine_skipped + s->n_kept + s->n_added);
     /* the library's own check agrees, and fails on a counter one off */
-    assert_true(good_fuse_stats_consistent(s));
+    assert_true(good_fuser_stats_consistent(s));
     {
-        good_fuse_stats_t t = *s;
+        good_fuser_stats_t t = *s;
         t.n_deleted++;
-        assert_false(good_fuse_stats_consistent(&t));
+        assert_false(good_fuser_stats_consistent(&t));
         t = *s;
         t.add_duplicate++;
-        assert_false(good_fuse_stats_consistent(&t));
+        assert_false(good_fuser_stats_consistent(&t));
     }
 }
 
-static void test_pipeline_empty_frame_is_fine(void **state)
+static void test_fuser_empty_frame_is_fine(void **state)
 {
     good_frame_t fr;
     good_object_t out[4];
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     size_t n = 9;
     (void)state;
     memset(&fr, 0, sizeof fr);
@@ -104,13 +104,13 @@ static void test_pipeline_empty_frame_is_fine(void **state)
     check_identity(&s);
 }
 
-static void test_pipeline_match_refine_keep_delete(void **state)
+static void test_fuser_match_refine_keep_delete(void **state)
 {
     good_box3d_t b3[3];
     good_box2d_t b2[1];
     good_frame_t fr;
     good_object_t out[8];
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     size_t n, k;
     int n_ref = 0, n_kept = 0;
     (void)state;
@@ -158,7 +158,7 @@ static void test_pipeline_match_refine_keep_delete(void **state)
 
 /* good_fuser_track_step is good_fuser_step then good_track_step, with the tracked boxes as the output: the
  * same objects as the two steps called by hand, over frames, with and without a tracker; notes pass on. */
-static void test_pipeline_fuse_track_step_is_the_two_steps(void **state)
+static void test_fuser_fuse_track_step_is_the_two_steps(void **state)
 {
     static good_track_state_t trk_hand, trk_glue;
     static good_track_config_t tcfg;
@@ -166,9 +166,9 @@ static void test_pipeline_fuse_track_step_is_the_two_steps(void **state)
     good_box3d_t b3[3];
     good_box2d_t b2[1];
     good_frame_t fr;
-    good_fuse_stats_t s_hand, s_glue;
+    good_fuser_stats_t s_hand, s_glue;
     good_track_stats_t t_hand, t_glue;
-    good_fuse_track_result_t res;
+    good_fuser_track_result_t res;
     size_t n_hand, n_out_hand;
     int k;
     (void)state;
@@ -229,13 +229,13 @@ static void test_pipeline_fuse_track_step_is_the_two_steps(void **state)
 }
 
 /* A car 30 degrees to the left is in both cameras' views: matched once. */
-static void test_pipeline_two_cameras_match_once(void **state)
+static void test_fuser_two_cameras_match_once(void **state)
 {
     good_box3d_t b3 = car(14, 8, 8.0f);
     good_box2d_t b2a = seen(0, &b3), b2b = seen(1, &b3);
     good_frame_t fr;
     good_object_t out[4];
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     size_t n;
     (void)state;
     memset(&fr, 0, sizeof fr);
@@ -255,13 +255,13 @@ static void test_pipeline_two_cameras_match_once(void **state)
     assert_int_equal(s.n_unmatched_2d, 1); /* the other camera's box is left for the add stage */
 }
 
-static void test_pipeline_bad_input_is_counted(void **state)
+static void test_fuser_bad_input_is_counted(void **state)
 {
     static good_box3d_t b3[300];
     static good_box2d_t b2[100];
     good_frame_t fr;
     static good_object_t out[GOOD_MAX_OBJECTS];
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     size_t n, i;
     good_status_t st;
     (void)state;
@@ -317,7 +317,7 @@ static void test_pipeline_bad_input_is_counted(void **state)
     assert_true(s.drop_3d_output > 0u);
 }
 
-static void test_pipeline_bad_calibration_rejected(void **state)
+static void test_fuser_bad_calibration_rejected(void **state)
 {
     good_calib_t c = g_calib;
     good_fuser_t f;
@@ -352,7 +352,7 @@ static void test_pipeline_bad_calibration_rejected(void **state)
 }
 
 /* The ground plane has one source of truth, ground.plane: ground_plane (its old copy) must agree. */
-static void test_pipeline_ground_plane_copies_must_agree(void **state)
+static void test_fuser_ground_plane_copies_must_agree(void **state)
 {
     good_fuser_t f;
     good_fuser_config_t cfg;
@@ -390,7 +390,7 @@ static size_t scan(float *pts, size_t cap, const good_box3d_t *b, size_t nb, goo
     return n;
 }
 
-static void test_pipeline_zero_heap_per_frame(void **state)
+static void test_fuser_zero_heap_per_frame(void **state)
 {
     static float pts[4 * 30000];
     static good_box3d_t b3[40];
@@ -398,7 +398,7 @@ static void test_pipeline_zero_heap_per_frame(void **state)
     static good_object_t out[GOOD_MAX_OBJECTS];
     good_rng_t r = {5u};
     good_heap_counts_t c;
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     unsigned long matched = 0, added = 0;
     int f, i;
     (void)state;
@@ -445,13 +445,13 @@ static void test_pipeline_zero_heap_per_frame(void **state)
 }
 
 /* Point clouds: empty, over max_points (subsampled evenly, counted, noted), all NaN */
-static void test_pipeline_point_clouds(void **state)
+static void test_fuser_point_clouds(void **state)
 {
     static float pts[4 * 200000];
     static good_object_t out[GOOD_MAX_OBJECTS];
     good_box3d_t b3[1] = {car(20.0f, 0.0f, 5.0f)};
     good_frame_t fr;
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     good_rng_t r = {77u};
     size_t n, i;
     (void)state;
@@ -494,7 +494,7 @@ static float wild(good_rng_t *r, float lo, float hi)
     return (float)good_rng_uniform(r, lo, hi);
 }
 
-static void test_pipeline_random_garbage_accounted(void **state)
+static void test_fuser_random_garbage_accounted(void **state)
 {
     static good_box3d_t b3[2 * GOOD_MAX_BOXES_3D];
     static good_box2d_t b2[2][2 * GOOD_MAX_BOXES_2D];
@@ -505,7 +505,7 @@ static void test_pipeline_random_garbage_accounted(void **state)
     (void)state;
     for (t = 0; t < 1500; t++) {
         good_frame_t fr;
-        good_fuse_stats_t s;
+        good_fuser_stats_t s;
         size_t n3 = (size_t)good_rng_uniform(&r, 0, 2 * GOOD_MAX_BOXES_3D), n, i, c;
         memset(&fr, 0, sizeof fr);
         for (i = 0; i < n3; i++) {
@@ -564,16 +564,16 @@ static void test_pipeline_random_garbage_accounted(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_pipeline_empty_frame_is_fine),
-        cmocka_unit_test(test_pipeline_match_refine_keep_delete),
-        cmocka_unit_test(test_pipeline_fuse_track_step_is_the_two_steps),
-        cmocka_unit_test(test_pipeline_two_cameras_match_once),
-        cmocka_unit_test(test_pipeline_bad_input_is_counted),
-        cmocka_unit_test(test_pipeline_bad_calibration_rejected),
-        cmocka_unit_test(test_pipeline_ground_plane_copies_must_agree),
-        cmocka_unit_test(test_pipeline_zero_heap_per_frame),
-        cmocka_unit_test(test_pipeline_point_clouds),
-        cmocka_unit_test(test_pipeline_random_garbage_accounted),
+        cmocka_unit_test(test_fuser_empty_frame_is_fine),
+        cmocka_unit_test(test_fuser_match_refine_keep_delete),
+        cmocka_unit_test(test_fuser_fuse_track_step_is_the_two_steps),
+        cmocka_unit_test(test_fuser_two_cameras_match_once),
+        cmocka_unit_test(test_fuser_bad_input_is_counted),
+        cmocka_unit_test(test_fuser_bad_calibration_rejected),
+        cmocka_unit_test(test_fuser_ground_plane_copies_must_agree),
+        cmocka_unit_test(test_fuser_zero_heap_per_frame),
+        cmocka_unit_test(test_fuser_point_clouds),
+        cmocka_unit_test(test_fuser_random_garbage_accounted),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

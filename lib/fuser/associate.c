@@ -1,13 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The fuser's association (docs/stages/pipeline.md): per camera, the 2D boxes ingested, the 3D boxes
+ * The fuser's association (docs/stages/fuser.md): per camera, the 2D boxes ingested, the 3D boxes
  * that project into the image as candidates, good_match_step; each 3D box keeps its most confident
  * camera. Then the 2D accounting (which 2D boxes some 3D box kept).
  */
 #include <string.h>
 
 #include "good/good_geometry.h"
-#include "pipeline_internal.h"
+#include "fuser_internal.h"
 
 /* 3D candidates of camera c: centre in front and within the image (+ margin). */
 static size_t candidates(good_fuser_t *f, uint8_t c, size_t n3)
@@ -36,7 +36,7 @@ static size_t candidates(good_fuser_t *f, uint8_t c, size_t n3)
     return m;
 }
 
-void good_fuser_match(good_fuser_t *f, const good_frame_t *in, size_t n3, good_fuse_stats_t *s)
+void good_fuser_match(good_fuser_t *f, const good_frame_t *in, size_t n3, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     uint8_t c;
@@ -77,7 +77,7 @@ void good_fuser_match(good_fuser_t *f, const good_frame_t *in, size_t n3, good_f
     }
 }
 
-void good_fuser_count_2d(good_fuser_t *f, size_t n3, good_fuse_stats_t *s)
+void good_fuser_count_2d(good_fuser_t *f, size_t n3, good_fuser_stats_t *s)
 {
     size_t i;
     uint8_t c;

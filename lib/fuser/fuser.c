@@ -10,7 +10,7 @@
 
 #include "good/good_geometry.h"
 #include "good_core_internal.h"
-#include "pipeline_internal.h"
+#include "fuser_internal.h"
 
 void good_fuser_config_default(good_fuser_config_t *cfg)
 {
@@ -76,7 +76,7 @@ void good_camera_matrix(const good_camera_t *cam, float M[12])
     }
 }
 
-bool good_fuse_stats_consistent(const good_fuse_stats_t *s)
+bool good_fuser_stats_consistent(const good_fuser_stats_t *s)
 {
     bool ok = false;
     if (s != NULL) {
@@ -274,7 +274,7 @@ static int64_t now(const good_fuser_config_t *cfg)
 /* The frame's points (subsampled to max_points) and, with a workspace, the ground grid built from them
  * (NULL: no grid this frame, the plane). */
 static const good_ground_state_t *ground_phase(good_fuser_t *f, const good_frame_t *in, size_t *n_pts,
-                                               size_t *pt_stride, good_fuse_stats_t *s)
+                                               size_t *pt_stride, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     const good_ground_state_t *ground = NULL;
@@ -288,9 +288,9 @@ static const good_ground_state_t *ground_phase(good_fuser_t *f, const good_frame
 }
 
 good_status_t good_fuser_step(good_fuser_t *f, const good_frame_t *in, good_object_t *out, size_t out_cap,
-                              size_t *n_out, good_fuse_stats_t *stats)
+                              size_t *n_out, good_fuser_stats_t *stats)
 {
-    good_fuse_stats_t s;
+    good_fuser_stats_t s;
     const good_fuser_config_t *cfg;
     const good_ground_state_t *ground;
     size_t n3;

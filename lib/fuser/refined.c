@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The fuser's matched objects (docs/stages/pipeline.md): each 3D box with a 2D partner is emitted first,
+ * The fuser's matched objects (docs/stages/fuser.md): each 3D box with a 2D partner is emitted first,
  * with the fused score, and refined (good_refine_step) up to max_refine per frame; the ground term
  * against the grid, or the plane (refine_on_plane), or none.
  */
@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "good/good_geometry.h"
-#include "pipeline_internal.h"
+#include "fuser_internal.h"
 
 static float fuse_score(const good_fuser_config_t *cfg, float s3, float s2)
 {
@@ -21,7 +21,7 @@ static float fuse_score(const good_fuser_config_t *cfg, float s3, float s2)
 }
 
 size_t good_fuser_refine(good_fuser_t *f, size_t n3, const good_ground_state_t *ground, good_object_t *out,
-                         size_t out_cap, good_fuse_stats_t *s)
+                         size_t out_cap, good_fuser_stats_t *s)
 {
     const good_fuser_config_t *cfg = f->cfg;
     size_t k = 0;
