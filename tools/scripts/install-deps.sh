@@ -106,9 +106,14 @@ if [ ! -x "$venv/bin/python" ]; then
   log "creating $venv"
   /usr/bin/python3 -m venv "$venv"
 fi
-if ! "$venv/bin/python" -c "import shapely, numpy, matplotlib, pytest, cantools, can, crccheck, scipy, trackeval" 2>/dev/null; then
+if ! "$venv/bin/python" -c "import shapely, numpy, matplotlib, pytest, cantools, can, crccheck, scipy, trackeval, numba, pyquaternion" 2>/dev/null; then
   log "pip install -r tools/requirements.txt"
   quiet "$venv/bin/pip" install -r "$here/tools/requirements.txt"
+fi
+# the reference implementations the evaluator's tests compare with, without their heavy dependencies
+if ! "$venv/bin/python" -c "import importlib.util as u, sys; sys.exit(0 if u.find_spec('mmdet3d') and u.find_spec('nuscenes') else 1)" 2>/dev/null; then
+  log "pip install --no-deps -r tools/requirements-nodeps.txt"
+  quiet "$venv/bin/pip" install --no-deps -r "$here/tools/requirements-nodeps.txt"
 fi
 # NLopt's source for the refine stage's arena copy (cmake/GoodNLopt.cmake builds it per build folder):
 # Debian's source package, the Debian patches applied, in a fixed system place CMake looks in.
