@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 """The house rules of tools/ (docs/tools.md, "Where things go"), checked on the tree:
 
-  - tools/ holds only its six folders, its CMakeLists.txt and requirements.txt;
+  - tools/ holds only its six folders, its CMakeLists.txt and the two requirements files;
   - cli/ and bench/: one C/C++ file per program, named as the program its CMakeLists.txt builds
     (bench/: good-bench-*), plus Python/shell drivers in bench/; no program without its file;
   - common/: libraries only (no main()); eval/: Python only; scripts/: shell (and the MISRA baseline);
@@ -16,7 +16,7 @@ import re
 import sys
 
 FOLDERS = {"common", "cli", "bench", "eval", "verify", "scripts"}
-TOP_FILES = {"CMakeLists.txt", "requirements.txt"}
+TOP_FILES = {"CMakeLists.txt", "requirements.txt", "requirements-nodeps.txt"}
 
 
 def files(d):
