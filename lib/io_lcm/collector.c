@@ -11,6 +11,7 @@
  * slot table is full. Nothing blocks, nothing allocates.
  */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "good/good_lcm.h"
@@ -190,36 +191,32 @@ static bool is_late(const good_lcm_collector_t *c, int64_t t_us)
 }
 
 /* Over capacity: the cap highest scores of src[0..n) into dst, in input order (good_select_top: ties the
- * earlier box, NaN lowest; boxes beyond index INT16_MAX are not candidates, cap <= 4096 others are). */
-static void keep_top_3d(good_box3d_t *dst, const good_box3d_t *src, size_t n, size_t cap)
+ * earlier box, NaN lowest; boxes beyond index INT16_MAX are not candidates). One routine for both box
+ * types: elements of `size` bytes with their float score at byte `score_off`. */
+#define KEEP_TOP_CAP (GOOD_MAX_BOXES_3D > GOOD_MAX_BOXES_2D ? GOOD_MAX_BOXES_3D : GOOD_MAX_BOXES_2D)
+static void keep_top(void *dst, const void *src, size_t n, size_t cap, size_t size, size_t score_off)
 {
-    float top_score[GOOD_MAX_BOXES_3D];
-    int16_t top_idx[GOOD_MAX_BOXES_3D];
+    float top_score[KEEP_TOP_CAP];
+    int16_t top_idx[KEEP_TOP_CAP];
+    const unsigned char *in = (const unsigned char *)src;
+    unsigned char *out = (unsigned char *)dst;
     size_t m = 0;
     size_t i;
+    float score;
+    if (cap > (size_t)KEEP_TOP_CAP) {
+        cap = (size_t)KEEP_TOP_CAP;
+    }
     for (i = 0; i < n && i <= (size_t)INT16_MAX; i++) {
-        m = good_select_top(top_score, top_idx, m, cap, src[i].score, (int16_t)i);
+        (void)memcpy(&score, in + (i * size) + score_off, sizeof score);
+        m = good_select_top(top_score, top_idx, m, cap, score, (int16_t)i);
     }
     good_select_input_order(top_idx, m);
     for (i = 0; i < m; i++) {
-        dst[i] = src[top_idx[i]];
+        (void)memcpy(out + (i * size), in + ((size_t)top_idx[i] * size), size);
     }
 }
-
-static void keep_top_2d(good_box2d_t *dst, const good_box2d_t *src, size_t n, size_t cap)
-{
-    float top_score[GOOD_MAX_BOXES_2D];
-    int16_t top_idx[GOOD_MAX_BOXES_2D];
-    size_t m = 0;
-    size_t i;
-    for (i = 0; i < n && i <= (size_t)INT16_MAX; i++) {
-        m = good_select_top(top_score, top_idx, m, cap, src[i].score, (int16_t)i);
-    }
-    good_select_input_order(top_idx, m);
-    for (i = 0; i < m; i++) {
-        dst[i] = src[top_idx[i]];
-    }
-}
+#define KEEP_TOP_3D(dst, src, n, cap) keep_top((dst), (src), (n), (cap), sizeof(good_box3d_t), offsetof(good_box3d_t, score))
+#define KEEP_TOP_2D(dst, src, n, cap) keep_top((dst), (src), (n), (cap), sizeof(good_box2d_t), offsetof(good_box2d_t, score))
 
 static void attach_2d(good_lcm_collector_t *c, good_lcm_collector_slot_t *sl, uint8_t cam, const good_box2d_t *boxes,
                       size_t n)
@@ -227,7 +224,7 @@ static void attach_2d(good_lcm_collector_t *c, good_lcm_collector_slot_t *sl, ui
     const size_t k = n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > k) {
-        keep_top_2d(sl->box2d[cam], boxes, n, k);
+        KEEP_TOP_2D(sl->box2d[cam], boxes, n, k);
         c->cnt.drop_capacity += n - k;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (k > 0u) {
@@ -287,7 +284,7 @@ good_status_t good_lcm_collector_push_det3d(good_lcm_collector_t *c, int64_t t_u
     k = n < GOOD_MAX_BOXES_3D ? n : GOOD_MAX_BOXES_3D;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > k) {
-        keep_top_3d(sl->box3d, boxes, n, k);
+        KEEP_TOP_3D(sl->box3d, boxes, n, k);
         c->cnt.drop_capacity += n - k;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (k > 0u) {
@@ -387,7 +384,7 @@ good_status_t good_lcm_collector_push_det2d(good_lcm_collector_t *c, uint8_t cam
     slot_q->n = (uint16_t)(n < GOOD_MAX_BOXES_2D ? n : GOOD_MAX_BOXES_2D);
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     if (n > slot_q->n) {
-        keep_top_2d(slot_q->box, boxes, n, (size_t)slot_q->n);
+        KEEP_TOP_2D(slot_q->box, boxes, n, (size_t)slot_q->n);
         c->cnt.drop_capacity += n - slot_q->n;
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */
     } else if (slot_q->n > 0u) {
