@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Leave-one-sequence-out cross-validation of a default chosen from data: what a setting gives on a
+sequence it was not chosen on.
+
+    crossval.py --good-kitti build/host-release/tools/good-kitti --root ../shared/data/kitti_tracking
+                --det3d pointrcnn --family score-fuse [--family refine ...] [--objective car,ped]
+                [--work /tmp/good-crossval] [--md OUT.md] [--json OUT.json]
+
+A family is a list of candidate settings (good-kitti arguments, FAMILIES below; or --candidates
+"name=ARGS|name=ARGS"). Each candidate runs once over every development sequence (results cached in
+--work). Then, for each fold (one sequence held out; 11 folds on the 11 development sequences), the
+candidate with the best objective on the *other* sequences is chosen, and its output on the held-out
+sequence is kept. The held-out outputs of all folds, put together, are evaluated pooled: the
+cross-validated figure, which estimates the unseen case. Beside it: every candidate in-sample (the figure
+you would report if you tuned on the data you score on), the baseline, the worst held-out sequence and the
+number of sequences below the baseline.
+
+Objective (on the training sequences of a fold): the mean over those sequences of the per-sequence
+moderate 3D AP R40 of each objective class (a sequence without that class does not count for it),
+summed over the classes. Every sequence weighs the same, however long: a default is not allowed to win
+on one long sequence. Progress goes to stderr.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import kitti_eval as ke  # noqa: E402
+
+# family -> [(candidate name, good-kitti arguments)]; the defaults of good-kitti are the empty list
+FAMILIES = {
+    "score-fuse": [("default", []), ("lidar", ["--score-fuse", "lidar"]), ("boost", ["--score-fuse", "boost"]),
+                   ("noisy-or", ["--score-fuse", "noisy-or"]), ("mean", ["--score-fuse", "mean"])],
+    "refine": [("default", []), ("no-refine", ["--no-refine"])],
+    "track": [("default", []), ("no-track", ["--no-track"])],
+    "kod": [("default", []), ("no-kod", ["--no-kod"])],
+    "matching": [("default", []), ("one-sided", ["--matching", "one-sided"])],
+    "maxeval": [("default", []), ("maxeval-20", ["--maxeval", "20"]), ("maxeval-100", ["--maxeval", "100"])],
+    "gate": [("default", []), ("gate-iou-0", ["--gate-iou", "0"]), ("gate-iou-0.3", ["--gate-iou", "0.3"])],
+}
+OBJECTIVE_CLASS = {"car": "Car", "ped": "Pedestrian", "cyc": "Cyclist"}
+CLASSES = ("Car", "Pedestrian", "Cyclist")
+KINDS = ("3d", "bev")
+DIFFS = ("easy", "moderate", "hard")
+
+
+def seqs_of(root):
+    return [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
+
+
+def run_candidate(a, det, name, extra, seqs):
+    """good-kitti over every sequence (skipped where the results exist for the same arguments)."""
+    d = os.path.join(a.work, det, name)
+    os.makedirs(d, exist_ok=True)
+    stamp = os.path.join(d, "args.json")
+    want = {"args": extra, "exe_mtime": os.path.getmtime(a.good_kitti)}
+    if os.path.exists(stamp) and json.load(open(stamp)) == want and \
+            all(os.path.exists(os.path.join(d, s + ".txt")) for s in seqs):
+        return d
+    t0 = time.time()
+    for s in seqs:
+        subprocess.run([a.good_kitti, "--root", a.root, "--seq", s, "--det3d", det, "--det2d", "rrc", "--quiet",
+                        "--out", os.path.join(d, s + ".txt"), "--stats", os.path.join(d, s + ".stats")] + extra,
+                       check=True)
+    json.dump(want, open(stamp, "w"))
+    print(f"[crossval] {det} {name}: fused {len(seqs)} sequences in {time.time() - t0:.1f} s", file=sys.stderr,
+          flush=True)
+    return d
+
+
+def ap(res, cls, kind="3d", diff="moderate", seq=None):
+    try:
+        node = res["per_seq"][seq] if seq is not None else res["pooled"]
+        v = node[cls][kind][diff]["ap"]
+        return None if v is None else float(v)
+    except (KeyError, TypeError):
+        return None
+
+
+def objective(res, seqs, classes):
+    total = 0.0
+    for c in classes:
+        vals = [ap(res, c, seq=s) for s in seqs]
+        vals = [v for v in vals if v is not None]
+        if vals:
+            total += sum(vals) / len(vals)
+    return total
+
+
+def assemble(folder, picks, seqs):
+    """A results folder whose SEQ.txt is the picked candidate's output for SEQ (links)."""
+    os.makedirs(folder, exist_ok=True)
+    for s in seqs:
+        dst = os.path.join(folder, s + ".txt")
+        if os.path.lexists(dst):
+            os.remove(dst)
+        os.symlink(os.path.join(picks[s], s + ".txt"), dst)
+    return folder
+
+
+def fmt(v, ref=None):
+    if v is None:
+        return "n/a"
+    return f"{v:.2f}" if ref is None else f"{v:.2f} ({v - ref:+.2f})"
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--good-kitti", required=True)
+    p.add_argument("--root", required=True)
+    p.add_argument("--det3d", default="pointrcnn")
+    p.add_argument("--family", action="append", help=f"one of {', '.join(FAMILIES)} (repeatable)")
+    p.add_argument("--candidates", help="your own family: 'name=ARGS|name=ARGS' (ARGS: good-kitti arguments)")
+    p.add_argument("--objective", default=None,
+                   help="classes of the objective, comma separated from car, ped, cyc (default: car,ped for "
+                        "pointrcnn, car otherwise)")
+    p.add_argument("--work", default="/tmp/good-crossval")
+    p.add_argument("--md", help="also write the Markdown to this file")
+    p.add_argument("--json", help="write the numbers to this file")
+    a = p.parse_args(argv)
+    det = a.det3d
+    seqs = seqs_of(a.root)
+    obj_classes = [OBJECTIVE_CLASS[c] for c in (a.objective or ("car,ped" if det == "pointrcnn" else "car")).split(",")]
+    report_classes = list(CLASSES) if det == "pointrcnn" else ["Car"]
+    fams = []
+    for f in a.family or []:
+        if f not in FAMILIES:
+            p.error(f"unknown family '{f}' (known: {', '.join(FAMILIES)})")
+        fams.append((f, FAMILIES[f]))
+    if a.candidates:
+        own = []
+        for item in a.candidates.split("|"):
+            name, _, args = item.partition("=")
+            own.append((name.strip(), args.split()))
+        fams.append(("candidates", own))
+    if not fams:
+        p.error("give at least one --family or --candidates")
+
+    cache = {}
+
+    def evaluated(name, extra):
+        if name not in cache:
+            d = run_candidate(a, det, name, extra, seqs)
+            t0 = time.time()
+            cache[name] = (d, ke.evaluate(a.root, d, seqs=seqs, classes=report_classes, per_seq=True))
+            print(f"[crossval] {det} {name}: evaluated in {time.time() - t0:.1f} s", file=sys.stderr, flush=True)
+        return cache[name]
+
+    base_dir, base = evaluated("baseline", ["--baseline"])
+    lines, out_json = [], {"det3d": det, "folds": len(seqs), "sequences": seqs, "objective": obj_classes,
+                           "families": {}}
+    for fam, cands in fams:
+        res = {n: evaluated(n, x) for n, x in cands}
+        picks, chosen = {}, {}
+        for s in seqs:  # fold: s held out
+            train = [t for t in seqs if t != s]
+            best = max(cands, key=lambda c: objective(res[c[0]][1], train, obj_classes))[0]
+            chosen[s] = best
+            picks[s] = res[best][0]
+        cv_dir = assemble(os.path.join(a.work, det, f"cv-{fam}"), picks, seqs)
+        cv = ke.evaluate(a.root, cv_dir, seqs=seqs, classes=report_classes, per_seq=True)
+        rows = [("baseline", base, "")] + [(n, res[n][1], "in-sample") for n, _ in cands] + \
+               [("**cross-validated**", cv, "held-out")]
+        lines.append(f"### {det} + rrc: family `{fam}`, leave-one-sequence-out ({len(seqs)} folds)\n")
+        lines.append(f"Objective: mean per-sequence moderate 3D AP of {' + '.join(obj_classes)} on the 10 training "
+                     f"sequences of each fold. Chosen per fold: " +
+                     ", ".join(f"{s}: `{chosen[s]}`" for s in seqs) + ".\n")
+        hdr = ["setting", "figure"] + [f"{c} 3D mod" for c in report_classes] + \
+              [f"{c} BEV mod" for c in report_classes] + ["cd-mAP", "worst seq (Car 3D mod vs baseline)",
+                                                           "seqs below baseline (Car / all classes)"]
+        lines.append("| " + " | ".join(hdr) + " |")
+        lines.append("|" + "---|" * len(hdr))
+        fam_json = {"chosen": chosen, "rows": {}}
+        for name, r, kind in rows:
+            worst, below_car, below_any = None, 0, 0
+            for s in seqs:
+                bc, rc = ap(base, "Car", seq=s), ap(r, "Car", seq=s)
+                if bc is not None and rc is not None:
+                    dlt = rc - bc
+                    if worst is None or dlt < worst[1]:
+                        worst = (s, dlt)
+                    below_car += dlt < -1e-9
+                any_below = False
+                for c in report_classes:
+                    for k in KINDS:
+                        for df in DIFFS:
+                            b_, r_ = ap(base, c, k, df, s), ap(r, c, k, df, s)
+                            if b_ is not None and r_ is not None and r_ < b_ - 1e-9:
+                                any_below = True
+                below_any += any_below
+            cells = [name, kind] + [fmt(ap(r, c), ap(base, c) if name != "baseline" else None)
+                                    for c in report_classes] + \
+                    [fmt(ap(r, c, "bev"), ap(base, c, "bev") if name != "baseline" else None)
+                     for c in report_classes] + \
+                    [f"{r.get('center_distance_mAP', float('nan')):.2f}",
+                     "" if name == "baseline" or worst is None else f"{worst[0]}: {worst[1]:+.2f}",
+                     "" if name == "baseline" else f"{below_car} / {below_any}"]
+            lines.append("| " + " | ".join(cells) + " |")
+            fam_json["rows"][name] = {"figure": kind, "pooled": r["pooled"], "cd_mAP": r.get("center_distance_mAP"),
+                                      "worst_car_seq": worst, "below_car": below_car, "below_any": below_any}
+        lines.append("")
+        lines.append("Every difficulty, 3D and BEV, cross-validated vs baseline (pooled):\n")
+        lines.append("| class | kind | easy | moderate | hard |")
+        lines.append("|---|---|---|---|---|")
+        for c in report_classes:
+            for k in KINDS:
+                lines.append(f"| {c} | {k} | " + " | ".join(fmt(ap(cv, c, k, df), ap(base, c, k, df))
+                                                           for df in DIFFS) + " |")
+        lines.append("")
+        out_json["families"][fam] = fam_json
+    text = "\n".join(lines)
+    print(text)
+    if a.md:
+        open(a.md, "w").write(text + "\n")
+    if a.json:
+        json.dump(out_json, open(a.json, "w"), indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
