@@ -16,10 +16,13 @@ cross-validated figure, which estimates the unseen case. Beside it: every candid
 you would report if you tuned on the data you score on), the baseline, the worst held-out sequence and the
 number of sequences below the baseline.
 
-Objective (on the training sequences of a fold): the mean over those sequences of the per-sequence
-moderate 3D AP R40 of each objective class (a sequence without that class does not count for it),
-summed over the classes. Every sequence weighs the same, however long: a default is not allowed to win
-on one long sequence. Progress goes to stderr.
+Objective (on the training sequences of a fold), summed over the objective classes, by --select:
+  per-seq (default): the mean over those sequences of the per-sequence moderate 3D AP R40 (a sequence
+          without that class does not count for it): every sequence weighs the same, however long, so a
+          default cannot win on one long sequence;
+  pooled: the moderate 3D AP R40 of the training sequences pooled, the figure the headline reports
+          (one more evaluation per candidate and fold).
+Progress goes to stderr.
 """
 import argparse
 import json
@@ -119,6 +122,8 @@ def main(argv=None):
     p.add_argument("--objective", default=None,
                    help="classes of the objective, comma separated from car, ped, cyc (default: car,ped for "
                         "pointrcnn, car otherwise)")
+    p.add_argument("--select", choices=("per-seq", "pooled"), default="per-seq",
+                   help="the objective a fold's candidate is chosen by (see above)")
     p.add_argument("--work", default="/tmp/good-crossval")
     p.add_argument("--md", help="also write the Markdown to this file")
     p.add_argument("--json", help="write the numbers to this file")
@@ -153,21 +158,29 @@ def main(argv=None):
 
     base_dir, base = evaluated("baseline", ["--baseline"])
     lines, out_json = [], {"det3d": det, "folds": len(seqs), "sequences": seqs, "objective": obj_classes,
+                           "select": a.select,
                            "families": {}}
     for fam, cands in fams:
         res = {n: evaluated(n, x) for n, x in cands}
         picks, chosen = {}, {}
+        def score(name, train):
+            if a.select == "per-seq":
+                return objective(res[name][1], train, obj_classes)
+            r = ke.evaluate(a.root, res[name][0], seqs=train, classes=obj_classes)
+            return sum(ap(r, c) or 0.0 for c in obj_classes)
+
         for s in seqs:  # fold: s held out
             train = [t for t in seqs if t != s]
-            best = max(cands, key=lambda c: objective(res[c[0]][1], train, obj_classes))[0]
+            best = max(cands, key=lambda c: score(c[0], train))[0]
             chosen[s] = best
             picks[s] = res[best][0]
-        cv_dir = assemble(os.path.join(a.work, det, f"cv-{fam}"), picks, seqs)
+        cv_dir = assemble(os.path.join(a.work, det, f"cv-{fam}-{a.select}"), picks, seqs)
         cv = ke.evaluate(a.root, cv_dir, seqs=seqs, classes=report_classes, per_seq=True)
         rows = [("baseline", base, "")] + [(n, res[n][1], "in-sample") for n, _ in cands] + \
                [("**cross-validated**", cv, "held-out")]
         lines.append(f"### {det} + rrc: family `{fam}`, leave-one-sequence-out ({len(seqs)} folds)\n")
-        lines.append(f"Objective: mean per-sequence moderate 3D AP of {' + '.join(obj_classes)} on the 10 training "
+        how = "mean per-sequence" if a.select == "per-seq" else "pooled"
+        lines.append(f"Objective: {how} moderate 3D AP of {' + '.join(obj_classes)} on the {len(seqs) - 1} training "
                      f"sequences of each fold. Chosen per fold: " +
                      ", ".join(f"{s}: `{chosen[s]}`" for s in seqs) + ".\n")
         hdr = ["setting", "figure"] + [f"{c} 3D mod" for c in report_classes] + \
