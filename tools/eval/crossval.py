@@ -23,6 +23,15 @@ Objective (on the training sequences of a fold), summed over the objective class
   pooled: the moderate 3D AP R40 of the training sequences pooled, the figure the headline reports
           (one more evaluation per candidate and fold).
 Progress goes to stderr.
+
+Caveat, measured: where the folds choose different candidates, the pooled figure of the put-together
+held-out outputs is the AP of a *mixture* (each sequence scored by another rule), and pooled AP is not
+additive over sequences: score rules with other scales reorder the pooled ranking. Seen with --select
+pooled on the score rule: PointRCNN Pedestrian 38.52 from a mix of two rules that give 42.18 and 41.89
+alone, Point-GNN Car 84.16 from two that give 80.26 and 79.01. So the
+tables flag a mixture, and give the measure that a mixture cannot distort: the mean over the held-out
+sequences of the per-sequence gain over the baseline (each sequence's output is from one setting), with
+the worst sequence and the count below the baseline.
 """
 import argparse
 import json
@@ -183,18 +192,24 @@ def main(argv=None):
         lines.append(f"Objective: {how} moderate 3D AP of {' + '.join(obj_classes)} on the {len(seqs) - 1} training "
                      f"sequences of each fold. Chosen per fold: " +
                      ", ".join(f"{s}: `{chosen[s]}`" for s in seqs) + ".\n")
+        n_kinds = len(set(chosen.values()))
+        if n_kinds > 1:
+            lines.append(f"The folds chose {n_kinds} different settings: the cross-validated pooled cells are "
+                         "those of a mixture (see crossval.py's caveat); the mean per-sequence gain is not.\n")
         hdr = ["setting", "figure"] + [f"{c} 3D mod" for c in report_classes] + \
-              [f"{c} BEV mod" for c in report_classes] + ["cd-mAP", "worst seq (Car 3D mod vs baseline)",
+              [f"{c} BEV mod" for c in report_classes] + ["cd-mAP", "mean per-seq gain (Car 3D mod)",
+                                                           "worst seq (Car 3D mod vs baseline)",
                                                            "seqs below baseline (Car / all classes)"]
         lines.append("| " + " | ".join(hdr) + " |")
         lines.append("|" + "---|" * len(hdr))
         fam_json = {"chosen": chosen, "rows": {}}
         for name, r, kind in rows:
-            worst, below_car, below_any = None, 0, 0
+            worst, below_car, below_any, gains = None, 0, 0, []
             for s in seqs:
                 bc, rc = ap(base, "Car", seq=s), ap(r, "Car", seq=s)
                 if bc is not None and rc is not None:
                     dlt = rc - bc
+                    gains.append(dlt)
                     if worst is None or dlt < worst[1]:
                         worst = (s, dlt)
                     below_car += dlt < -1e-9
@@ -211,10 +226,14 @@ def main(argv=None):
                     [fmt(ap(r, c, "bev"), ap(base, c, "bev") if name != "baseline" else None)
                      for c in report_classes] + \
                     [f"{r.get('center_distance_mAP', float('nan')):.2f}",
+                     "" if name == "baseline" or not gains else f"{sum(gains) / len(gains):+.2f}",
                      "" if name == "baseline" or worst is None else f"{worst[0]}: {worst[1]:+.2f}",
                      "" if name == "baseline" else f"{below_car} / {below_any}"]
             lines.append("| " + " | ".join(cells) + " |")
-            fam_json["rows"][name] = {"figure": kind, "pooled": r["pooled"], "cd_mAP": r.get("center_distance_mAP"),
+            fam_json["rows"][name] = {"figure": kind, "cd_mAP": r.get("center_distance_mAP"),
+                                      "mean_seq_gain_car": (sum(gains) / len(gains)) if gains else None,
+                                      "ap": {c: {k: {df: ap(r, c, k, df) for df in DIFFS} for k in KINDS}
+                                             for c in report_classes},
                                       "worst_car_seq": worst, "below_car": below_car, "below_any": below_any}
         lines.append("")
         lines.append("Every difficulty, 3D and BEV, cross-validated vs baseline (pooled):\n")
