@@ -23,8 +23,8 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     good_refine_config_default(&cfg->refine);
     /* refine keeps the paper's ground weight (2.0) against the ground grid;
      * against the flat plane (frames without points) the same term cost 3D
-     * AP on the KITTI dev sequences (Car moderate 89.2 -> 80.2, and 88.5 ->
-     * 72.6 on 0001 frames 0-30, docs/EVALUATION.md), so by default a frame
+     * AP on the KITTI dev sequences (Car moderate 87.29 -> 80.71, docs/stages/refine.md, and 88.5 ->
+     * 72.6 on 0001 frames 0-30, docs/stages/add.md), so by default a frame
      * without a grid has no ground term (refine_on_plane). */
     cfg->refine_on_plane = false;
     cfg->enable_match = true;
