@@ -141,8 +141,8 @@ typedef struct good_can_enc {
     uint8_t pending_status;     /**< flags for the next header (PREV_DROPPED) */
     bool have_last;
     int64_t last_t_us;
-    uint16_t sel[GOOD_CAN_MAX_OBJECTS]; /**< unused since the selection is good_select_top (on the stack); kept
-                                             for the layout until the API pass */
+    float sel_score[GOOD_CAN_MAX_OBJECTS]; /**< scratch of the over-capacity selection (good_select_top) */
+    int16_t sel_idx[GOOD_CAN_MAX_OBJECTS];
 } good_can_enc_t;
 
 /** Decoded message (good_can_decode). */

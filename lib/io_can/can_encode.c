@@ -238,10 +238,10 @@ static good_can_msg_t *new_msg(good_can_frame_t *out, uint32_t id, uint8_t len)
 
 /* Indices of the k highest scores in input order: good_select_top (ties: the lower index; NaN ranks
  * lowest). Objects beyond index INT16_MAX are not candidates (k <= 255 others always are). */
-static void select_top(const good_object_t *objs, size_t n, uint16_t k, uint16_t *out)
+static void select_top(good_can_enc_t *st, const good_object_t *objs, size_t n, uint16_t k, uint16_t *out)
 {
-    float top_score[GOOD_CAN_MAX_OBJECTS];
-    int16_t top_idx[GOOD_CAN_MAX_OBJECTS];
+    float *const top_score = st->sel_score; /* the state's scratch: no stack for it on a small target */
+    int16_t *const top_idx = st->sel_idx;
     size_t m = 0;
     size_t j;
     for (j = 0; (j < n) && (j <= (size_t)INT16_MAX); j++) {
@@ -282,7 +282,7 @@ good_status_t good_can_enc_step(good_can_enc_t *st, int64_t t_us, const good_obj
 
     if (n > st->cfg.max_objects) {
         n_obj = st->cfg.max_objects;
-        select_top(objs, n, n_obj, out->src);
+        select_top(st, objs, n, n_obj, out->src);
         out->status |= (uint8_t)GOOD_CAN_STATUS_TRUNCATED;
         st->stats.frames_truncated++;
         st->stats.objects_truncated += (uint32_t)(n - n_obj);
