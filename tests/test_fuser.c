@@ -156,6 +156,88 @@ static void test_fuser_match_refine_keep_delete(void **state)
     assert_int_equal(s.drop_2d_camera, 1);
 }
 
+/* The refine gates: a 2D box that agrees with the detection's projection (IoU >= refine_gate_iou2d_max) or
+ * touches the image border passes the detection as it came (refine_status 3, counted in n_refine_gated, a
+ * part of n_refined); the gates off (the paper's default), the same box is refined. */
+static void test_fuser_refine_gates(void **state)
+{
+    good_box3d_t b3[2];
+    good_box2d_t b2[2];
+    good_frame_t fr;
+    good_object_t out[4];
+    good_fuser_stats_t s;
+    good_fuser_config_t cfg = g_cfg;
+    good_fuser_t f;
+    size_t n, k;
+    (void)state;
+    b3[0] = car(15, 1, 8.0f);
+    b3[0].size_m[0] = 5.0f;      /* l/w 2.9: the shape prior pulls it (refine would move it) */
+    b2[0] = seen(0, &b3[0]);     /* IoU 1 with its projection: agrees */
+    b3[1] = car(12, 4.8f, 8.0f); /* towards the image's left edge */
+    b2[1] = seen(0, &b3[1]);
+    assert_true(b2[1].u_min > 2.0f);
+    b2[1].u_min = 0.0f; /* truncated by the border: grown to the edge */
+    memset(&fr, 0, sizeof fr);
+    fr.boxes3d = b3;
+    fr.n_boxes3d = 2;
+    fr.cam[0].boxes = b2;
+    fr.cam[0].n_boxes = 2;
+    fr.cam[0].present = fr.cam[1].present = true;
+    /* gates off: both refined and moved */
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 4, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(s.n_refined, 2);
+    assert_int_equal(s.n_refine_gated, 0);
+    for (k = 0; k < n; k++) {
+        assert_int_equal(out[k].refine_status, 1);
+    }
+    assert_true(fabsf(out[0].box.size_m[0] - b3[out[0].idx_3d].size_m[0]) +
+                    fabsf(out[1].box.size_m[0] - b3[out[1].idx_3d].size_m[0]) > 0.01f);
+    /* gates on: both pass unchanged, one for each gate */
+    cfg.refine_gate_iou2d_max = 0.9f;
+    cfg.refine_gate_border_px = 2.0f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(good_fuser_step(&f, &fr, out, 4, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(n, 2);
+    assert_int_equal(s.n_refined, 2);
+    assert_int_equal(s.n_refine_gated, 2);
+    assert_int_equal(s.refine_evals, 0);
+    for (k = 0; k < n; k++) {
+        const good_box3d_t *d = &b3[out[k].idx_3d];
+        assert_int_equal(out[k].refine_status, 3);
+        assert_int_equal(out[k].provenance, GOOD_PROV_REFINED);
+        assert_memory_equal(out[k].box.center, d->center, sizeof d->center);
+        assert_memory_equal(out[k].box.size_m, d->size_m, sizeof d->size_m);
+        assert_true(out[k].box.yaw == d->yaw);
+    }
+    /* the border gate alone: the agreeing box is refined again, the truncated one is not */
+    cfg.refine_gate_iou2d_max = 1.0f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(good_fuser_step(&f, &fr, out, 4, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(s.n_refine_gated, 1);
+    for (k = 0; k < n; k++) {
+        assert_int_equal(out[k].refine_status, out[k].idx_3d == 1 ? 3 : 1);
+    }
+    /* a counter past its whole is caught */
+    s.n_refine_gated = s.n_refined + 1u;
+    assert_false(good_fuser_stats_consistent(&s));
+    /* out-of-range gates are refused */
+    cfg.refine_gate_iou2d_max = 0.0f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_ERR_INVAL);
+    cfg.refine_gate_iou2d_max = 1.0f;
+    cfg.refine_gate_iou2d_min = 1.5f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_ERR_INVAL);
+    cfg.refine_gate_iou2d_min = 0.0f;
+    cfg.refine_gate_border_px = NAN;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_ERR_INVAL);
+    /* the shared workspace is g_fuser's again */
+    assert_int_equal(good_fuser_set_workspace(&g_fuser, g_ws, sizeof g_ws), GOOD_OK);
+}
+
 /* good_fuser_track_step is good_fuser_step then good_track_step, with the tracked boxes as the output: the
  * same objects as the two steps called by hand, over frames, with and without a tracker; notes pass on. */
 static void test_fuser_fuse_track_step_is_the_two_steps(void **state)
@@ -566,6 +648,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fuser_empty_frame_is_fine),
         cmocka_unit_test(test_fuser_match_refine_keep_delete),
+        cmocka_unit_test(test_fuser_refine_gates),
         cmocka_unit_test(test_fuser_fuse_track_step_is_the_two_steps),
         cmocka_unit_test(test_fuser_two_cameras_match_once),
         cmocka_unit_test(test_fuser_bad_input_is_counted),

@@ -51,6 +51,29 @@ static void test_refine_cost_is_zero_at_a_consistent_box(void **state)
     good_assert_near_d(good_refine_cost(&g_cfg, &p, &t), 0.0, 1e-5);
 }
 
+/* The shape prior's dead zone: w_ratio max(0, |l/w - mu| - ratio_tol); 0 is the paper's term. */
+static void test_refine_ratio_dead_zone(void **state)
+{
+    const good_box3d_t t = {{15, 1, -0.95f}, {5.1f, 1.7f, 1.5f}, 0.2f, 1, GOOD_CLASS_CAR}; /* l/w 3.0 */
+    good_refine_config_t c = g_cfg;
+    good_refine_problem_t p;
+    (void)state;
+    make_problem(&t, &t, &p);
+    /* only the prior is non-zero: 1.2 * |3.0 - 2.4| */
+    good_assert_near_d(good_refine_cost(&c, &p, &t), 1.2 * 0.6, 1e-4);
+    c.ratio_tol = 0.2f;
+    good_assert_near_d(good_refine_cost(&c, &p, &t), 1.2 * 0.4, 1e-4);
+    c.ratio_tol = 0.7f; /* within the dead zone: no pull */
+    good_assert_near_d(good_refine_cost(&c, &p, &t), 0.0, 1e-6);
+    c.ratio_tol = -0.1f;
+    {
+        good_refine_state_t st;
+        assert_int_equal(good_refine_init(&st, &c), GOOD_ERR_INVAL);
+        c.ratio_tol = INFINITY;
+        assert_int_equal(good_refine_init(&st, &c), GOOD_ERR_INVAL);
+    }
+}
+
 static void test_refine_moves_towards_the_2d_evidence(void **state)
 {
     const good_box3d_t t = {{15, 1, -0.95f}, {4.08f, 1.7f, 1.5f}, 0.2f, 1, GOOD_CLASS_CAR};
@@ -173,6 +196,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_refine_cost_is_zero_at_a_consistent_box),
+        cmocka_unit_test(test_refine_ratio_dead_zone),
         cmocka_unit_test(test_refine_moves_towards_the_2d_evidence),
         cmocka_unit_test(test_refine_zero_heap_over_many_boxes),
         cmocka_unit_test(test_refine_bad_input_and_config),

@@ -66,6 +66,13 @@ typedef struct good_fuser_config {
     good_ground_config_t ground; /**< ground grid */
     bool refine_on_plane;        /**< frames without a grid: refine's ground term against ground.plane
                                       (true) or no ground term (false, default: measured better) */
+    float refine_gate_iou2d_min; /**< refine a matched box only where the IoU of its projected rectangle with
+                                      its 2D box is at least this (below: the 2D box is of another extent, e.g.
+                                      occluded or a neighbour), in [0, 1]; default 0 (the paper: every box) */
+    float refine_gate_iou2d_max; /**< ... and below this (at or above: the 2D box agrees with the detection
+                                      already, only the priors would move it), in (0, 1]; 1: off (default) */
+    float refine_gate_border_px; /**< ... and only where the 2D box is further than this from the image border
+                                      (truncated: its extent is not the object's), px; < 0: off (default) */
     good_add_config_t add;       /**< add stage */
     uint32_t max_points;         /**< points used per frame; more are subsampled evenly (counted); > 0 */
     float kod_threshold[GOOD_MAX_CLASSES]; /**< delete an unmatched box below this normalised score */
@@ -124,6 +131,7 @@ typedef struct good_fuser_stats {
     uint32_t n_refined;        /**< matched and refined (or passed through with refine off) */
     uint32_t n_matched_unrefined; /**< matched, refine failed: the detection is output */
     uint32_t n_refine_skipped; /**< matched, over max_refine: the detection is output */
+    uint32_t n_refine_gated;   /**< of n_refined: passed as detected by the refine gates (refine_gate_*) */
     uint32_t n_kept, n_deleted;
     uint32_t n_added;          /**< cuboids added for unmatched 2D boxes */
     uint32_t add_off;          /**< unmatched, add off or no workspace */

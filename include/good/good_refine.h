@@ -7,8 +7,8 @@
  *
  * Minimises over x = (x, y, z, l, w, h, yaw), or a subset of it:
  *   w_iou3d (1 - IoU3D(x, b3D)) + w_iou2d (1 - IoU2D(proj(x), b2D))
- *   + w_ratio |l/w - mu_class| + w_ground |z - h/2 - z_ground|
- * (the paper: w_iou3d = w_iou2d = 1, w_ratio = 1.2, w_ground = 2.0).
+ *   + w_ratio max(0, |l/w - mu_class| - ratio_tol) + w_ground |z - h/2 - z_ground|
+ * (the paper: w_iou3d = w_iou2d = 1, w_ratio = 1.2, ratio_tol = 0, w_ground = 2.0).
  * proj(x) is the image rectangle of the cuboid, clipped to the image.
  * Each variable moves within a bound around the detection; BOBYQA works on
  * the variables scaled to [-1, 1] by those bounds. NLopt's heap calls are
@@ -51,6 +51,8 @@ typedef struct good_refine_config {
     uint16_t maxeval;     /**< objective evaluations per box, 2n+2..5000; default 50 */
     uint8_t var_mask;     /**< GOOD_REFINE_* bits of the refined variables, at least 2; default all */
     float w_near;         /**< near plane for the projection (m), > 0; default 0.1 */
+    float ratio_tol;      /**< dead zone of the shape prior: the term is w_ratio max(0, |l/w - mu| - ratio_tol),
+                               >= 0; default 0 (the paper's |l/w - mu|) */
 } good_refine_config_t;
 
 /** One refinement problem: the detection, its 2D box and where to see it. */

@@ -148,7 +148,7 @@ typedef struct good_object {
     int8_t camera;      /**< camera of the 2D input, -1 if none */
     int16_t idx_3d;     /**< index of the 3D input box in the frame, -1 if none */
     int16_t idx_2d;     /**< index of the 2D input box in its camera's list, -1 if none */
-    uint8_t refine_status; /**< 0 not refined, 1 refined, 2 refine failed (input box kept) */
+    uint8_t refine_status; /**< 0 not refined, 1 refined, 2 refine failed (input box kept), 3 not refined by the refine gates */
     uint32_t track_id;  /**< 0 when not tracked */
     float velocity[3];  /**< velocity (m/s) on the axes of box's frame (LiDAR): over ground when the tracker is given poses, else relative to the sensor; 0 when not tracked */
     uint16_t age;       /**< frames since the track's birth (0 when not tracked) */

@@ -27,6 +27,9 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
      * 72.6 on 0001 frames 0-30, docs/stages/add.md), so by default a frame
      * without a grid has no ground term (refine_on_plane). */
     cfg->refine_on_plane = false;
+    cfg->refine_gate_iou2d_min = 0.0f; /* the paper: every matched box is refined */
+    cfg->refine_gate_iou2d_max = 1.0f;
+    cfg->refine_gate_border_px = -1.0f;
     cfg->enable_match = true;
     cfg->enable_refine = true;
     cfg->enable_kod = true;
@@ -89,7 +92,7 @@ bool good_fuser_stats_consistent(const good_fuser_stats_t *s)
         const bool add = (s->n_unmatched_2d == ((s->n_added + s->add_off + s->add_ineligible + s->add_explained) +
                                                 (s->add_horizon + s->add_no_points + s->add_duplicate +
                                                  s->add_capacity)));
-        ok = in3 && in2 && add && (s->n_out == (out3 + s->n_added));
+        ok = in3 && in2 && add && (s->n_out == (out3 + s->n_added)) && (s->n_refine_gated <= s->n_refined);
     }
     return ok;
 }
@@ -187,7 +190,9 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
         !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
         !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2]) || !(cfg->kod_min_height_px >= 0.0f) ||
         !isfinite(cfg->kod_min_height_px) || !(cfg->kod_max_occlusion >= 0.0f && cfg->kod_max_occlusion <= 1.0f) ||
-        cfg->max_points == 0u) {
+        cfg->max_points == 0u || !(cfg->refine_gate_iou2d_min >= 0.0f && cfg->refine_gate_iou2d_min <= 1.0f) ||
+        !(cfg->refine_gate_iou2d_max > 0.0f && cfg->refine_gate_iou2d_max <= 1.0f) ||
+        !isfinite(cfg->refine_gate_border_px)) {
         return GOOD_ERR_INVAL;
     }
     if (!same_plane(cfg->ground_plane, cfg->ground.plane)) {

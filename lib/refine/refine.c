@@ -47,6 +47,7 @@ void good_refine_config_default(good_refine_config_t *cfg)
     cfg->maxeval = 50;
     cfg->var_mask = GOOD_REFINE_VAR_ALL;
     cfg->w_near = 0.1f;
+    cfg->ratio_tol = 0.0f;
 }
 
 static bool cfg_ok(const good_refine_config_t *c)
@@ -65,7 +66,7 @@ static bool cfg_ok(const good_refine_config_t *c)
            c->bound_size_rel > 0.0f && c->bound_size_rel <= 0.9f && c->bound_yaw_rad > 0.0f &&
            c->bound_yaw_rad <= GOOD_PI_F && c->step_rel > 0.0f && c->step_rel <= 1.0f && c->xtol_rel >= 0.0f &&
            c->xtol_rel < 1.0f && c->var_mask != 0u && (c->var_mask & ~GOOD_REFINE_VAR_ALL) == 0u &&
-           c->w_near > 0.0f && isfinite(c->w_near);
+           c->w_near > 0.0f && isfinite(c->w_near) && c->ratio_tol >= 0.0f && isfinite(c->ratio_tol);
 }
 
 /* The box for scaled variables u (each in [-1, 1]) around the detection d. */
@@ -105,7 +106,8 @@ float good_refine_cost(const good_refine_config_t *cfg, const good_refine_proble
     }
     if (cfg->w_ratio > 0.0f && x->class_id >= 0 && x->class_id < GOOD_MAX_CLASSES &&
         cfg->mu_lw[x->class_id] > 0.0f) {
-        cost += cfg->w_ratio * fabsf(x->size_m[0] / x->size_m[1] - cfg->mu_lw[x->class_id]);
+        const float dev = fabsf(x->size_m[0] / x->size_m[1] - cfg->mu_lw[x->class_id]) - cfg->ratio_tol;
+        cost += dev > 0.0f ? cfg->w_ratio * dev : 0.0f;
     }
     if (cfg->w_ground > 0.0f && !isnan(p->z_ground)) { /* NaN: no ground known, no ground term */
         cost += cfg->w_ground * fabsf(x->center[2] - 0.5f * x->size_m[2] - p->z_ground);

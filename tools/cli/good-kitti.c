@@ -81,7 +81,7 @@ typedef struct totals {
 #define STAT_FIELDS(X)                                                                                       \
     X(n_in_3d) X(n_in_2d) X(drop_3d_invalid) X(drop_3d_class) X(drop_3d_capacity) X(drop_3d_output)      \
     X(drop_2d_invalid) X(drop_2d_class) X(drop_2d_capacity) X(drop_2d_camera) X(drop_2d_outside)          \
-    X(n_matched) X(n_matched_2d) X(n_unmatched_2d) X(n_refined) X(n_matched_unrefined) X(n_refine_skipped) X(n_kept)          \
+    X(n_matched) X(n_matched_2d) X(n_unmatched_2d) X(n_refined) X(n_matched_unrefined) X(n_refine_skipped) X(n_refine_gated) X(n_kept) \
     X(n_deleted) X(n_added) X(add_off) X(add_ineligible) X(add_explained) X(add_horizon) X(add_no_points)      \
     X(add_duplicate) X(add_capacity) X(n_points_in) X(points_subsampled) X(points_rejected) X(points_decimated) \
     X(n_cameras_missing) X(n_out) X(refine_evals)

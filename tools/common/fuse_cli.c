@@ -18,7 +18,8 @@ void fuse_cli_usage(FILE *f)
           "              --refine-on-plane (frames without a grid: ground term against the plane)\n"
           "              --add-mode paper|both  --add-score-scale S  --add-min-score S  --add-min-height PX\n"
           "              --add-steps N  --add-step M  --add-min-points N  --add-explained-iou I  --add-camera-only\n"
-          "              --bound-xy M  --bound-yaw R  --bound-size REL\n"
+          "              --bound-xy M  --bound-yaw R  --bound-size REL  --ratio-tol T (shape prior dead zone)\n"
+          "              --refine-iou2d-min I  --refine-iou2d-max I  --refine-border PX (refine gates; off: 0 1 -1)\n"
           "              --track-box detection|filtered  --track-assign greedy|hungarian (every class)\n"
           "              --track-tentative-scale S  --track-coast N  --track-coast-decay D  --track-fallback M\n"
           "              --track-class CLASS.FIELD=V (min_hits max_age coast coast_min_hits\n"
@@ -176,6 +177,10 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
     else if (ARG("--bound-xy")) cfg->refine.bound_xy_m = strtof(v, NULL);
     else if (ARG("--bound-yaw")) cfg->refine.bound_yaw_rad = strtof(v, NULL);
     else if (ARG("--bound-size")) cfg->refine.bound_size_rel = strtof(v, NULL);
+    else if (ARG("--ratio-tol")) cfg->refine.ratio_tol = strtof(v, NULL);
+    else if (ARG("--refine-iou2d-min")) cfg->refine_gate_iou2d_min = strtof(v, NULL);
+    else if (ARG("--refine-iou2d-max")) cfg->refine_gate_iou2d_max = strtof(v, NULL);
+    else if (ARG("--refine-border")) cfg->refine_gate_border_px = strtof(v, NULL);
     else if (ARG("--score-boost")) cfg->score_boost = strtof(v, NULL);
     else if (ARG("--score-fuse")) {
         if (strcmp(v, "lidar") == 0) cfg->score_fuse = GOOD_FUSE_LIDAR;
