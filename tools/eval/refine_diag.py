@@ -1,0 +1,253 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Why does refine move a box, and is the box then closer to the object or further from it?
+
+    refine_diag.py --good-kitti build/host-release/tools/good-kitti --root ../shared/data/kitti_tracking
+                   --det3d pointrcnn|pointgnn [--args "EXTRA good-kitti ARGS"] [--work DIR] [--md OUT.md]
+                   [--json OUT.json]
+
+Runs good-kitti twice on every development sequence, both with --no-track (the refine stage alone):
+with refine as configured (plus --args) and with --no-refine. Every refined object is paired with
+its unrefined self (same frame, same 3D index) and with the ground-truth box of its class that overlaps
+the unrefined box most in 3D (IoU >= 0.1; boxes without one are "false positives", counted apart). The
+table counts, per cause, the refined boxes that got better (3D IoU to that ground truth up by more than
+0.01), worse (down by more than 0.01) or stayed, with the median change.
+
+Causes are what the fuser could know at run time (from the detections, not the labels):
+  border      the 2D box touches the image border (within 2 px): truncated, its extent is not the object's
+  occluded    more than 20 % of the 2D box is covered by the projected rectangles of nearer 3D detections
+  loose2d     IoU of the 2D box with the detection's projected rectangle below 0.7 (the two disagree)
+  ratio       |l/w - mu| > 0.3 for the detection (the shape prior pulls the size)
+  far         the detection is more than 40 m away
+  precise     (label-based, for the diagnosis only) the detection already has 3D IoU >= 0.7 with its object
+and the labels' own truncation (> 0) and occlusion (>= 1) as a cross-check of the first two.
+Each box counts in every cause it has; "none" has none of the run-time causes.
+"""
+import argparse
+import json
+import os
+import shlex
+import struct
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import kitti_eval as ke  # noqa: E402
+
+MU_LW = {"car": 2.40, "pedestrian": 1.18, "cyclist": 2.51}  # good_refine_config_default()
+
+
+def seqs_of(root):
+    return [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
+
+
+def png_size(path, default=(1242, 375)):
+    try:
+        with open(path, "rb") as f:
+            head = f.read(24)
+        return struct.unpack(">II", head[16:24])
+    except (OSError, struct.error):
+        return default
+
+
+def run(a, name, extra, seqs):
+    d = os.path.join(a.work, a.det3d, name)
+    os.makedirs(d, exist_ok=True)
+    stamp = os.path.join(d, "args.json")
+    want = {"args": extra, "exe_mtime": os.path.getmtime(a.good_kitti)}
+    if os.path.exists(stamp) and json.load(open(stamp)) == want:
+        return d
+    t0 = time.time()
+    for s in seqs:
+        subprocess.run([a.good_kitti, "--root", a.root, "--seq", s, "--det3d", a.det3d, "--det2d", "rrc",
+                        "--quiet", "--out", os.path.join(d, s + ".txt"), "--objects", os.path.join(d, s + ".obj")]
+                       + extra, check=True)
+    json.dump(want, open(stamp, "w"))
+    print(f"[refine_diag] {a.det3d} {name}: {len(seqs)} sequences in {time.time() - t0:.1f} s", file=sys.stderr,
+          flush=True)
+    return d
+
+
+def read_objects(path):
+    rows = []
+    for ln in open(path):
+        if ln.startswith("#") or not ln.strip():
+            continue
+        p = ln.split()
+        rows.append((int(p[0]), p[1], int(p[2]), int(p[3]), int(p[4]), int(p[8])))
+    return rows
+
+
+def read_rrc(root, seq):
+    """The 2D boxes per frame in the order good-kitti hands them to the fuser (Car file, then Pedestrian)."""
+    per = {}
+    for cls in ("Car", "Pedestrian"):
+        path = os.path.join(root, "detections", "rrc", cls, seq + ".txt")
+        if not os.path.exists(path):
+            continue
+        for ln in open(path):
+            p = ln.replace(",", " ").split()
+            if len(p) != 6:
+                continue
+            per.setdefault(int(p[0]), []).append([float(v) for v in p[1:5]])
+    return per
+
+
+def iou2d(a, b):
+    iw = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
+    ih = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    inter = iw * ih
+    ua = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
+    return inter / ua if ua > 0 else 0.0
+
+
+def covered_share(box, others):
+    """Share of box covered by the union of others (a 1-px raster: exact enough for a cause split)."""
+    u0, v0, u1, v1 = (int(np.floor(box[0])), int(np.floor(box[1])), int(np.ceil(box[2])), int(np.ceil(box[3])))
+    if u1 <= u0 or v1 <= v0 or not others:
+        return 0.0
+    m = np.zeros((v1 - v0, u1 - u0), bool)
+    for o in others:
+        a0, b0 = max(u0, int(np.floor(o[0]))), max(v0, int(np.floor(o[1])))
+        a1, b1 = min(u1, int(np.ceil(o[2]))), min(v1, int(np.ceil(o[3])))
+        if a1 > a0 and b1 > b0:
+            m[b0 - v0:b1 - v0, a0 - u0:a1 - u0] = True
+    return float(m.mean())
+
+
+def analyse(a, seqs, d_ref, d_raw):
+    recs = []
+    for si, s in enumerate(seqs):
+        ref = ke.read_kitti_file(os.path.join(d_ref, s + ".txt"), si, True)
+        raw = ke.read_kitti_file(os.path.join(d_raw, s + ".txt"), si, True)
+        o_ref = read_objects(os.path.join(d_ref, s + ".obj"))
+        o_raw = read_objects(os.path.join(d_raw, s + ".obj"))
+        gt = ke.read_kitti_file(os.path.join(a.root, "training", "label_02", s + ".txt"), si, False)
+        rrc = read_rrc(a.root, s)
+        w, h = png_size(os.path.join(a.root, "training", "image_02", s, "000000.png"))
+        raw_at = {(fr, i3): k for k, (fr, prov, _c, i3, _i2, _rs) in enumerate(o_raw) if i3 >= 0}
+        gt_by_frame = {}
+        for k in range(len(gt)):
+            gt_by_frame.setdefault(int(gt.frame[k]), []).append(k)
+        raw_by_frame = {}
+        for k in range(len(raw)):
+            raw_by_frame.setdefault(int(raw.frame[k]), []).append(k)
+        for k, (fr, prov, cam, i3, i2, rs) in enumerate(o_ref):
+            if prov != "refined" or rs != 1:
+                continue
+            kb = raw_at.get((fr, i3))
+            if kb is None:
+                continue
+            typ = ref.type[k]
+            box2 = rrc.get(fr, [])[i2] if 0 <= i2 < len(rrc.get(fr, [])) else None
+            if box2 is None:
+                continue
+            rect = raw.box2d[kb]
+            depth = raw.xyz[kb][2]
+            nearer = [raw.box2d[j] for j in raw_by_frame.get(fr, []) if j != kb and raw.xyz[j][2] < depth
+                      and raw.box2d[j][2] > raw.box2d[j][0]]
+            hh, ww, ll = raw.hwl[kb]
+            rec = {"seq": s, "frame": fr, "type": typ,
+                   "border": bool(box2[0] <= 2 or box2[1] <= 2 or box2[2] >= w - 3 or box2[3] >= h - 3),
+                   "occluded": covered_share(box2, nearer) > 0.2,
+                   "loose2d": iou2d(rect, box2) < 0.7,
+                   "ratio": abs(ll / ww - MU_LW.get(typ, 0.0)) > 0.3 if typ in MU_LW else False,
+                   "far": float(np.hypot(raw.xyz[kb][0], raw.xyz[kb][2])) > 40.0,
+                   "iou2d_before": iou2d(rect, box2)}
+            # the object: the ground truth of the class overlapping the unrefined box most
+            cand = [g for g in gt_by_frame.get(fr, []) if gt.type[g] == typ]
+            best, bi = -1, 0.0
+            if cand:
+                n = len(cand)
+                _, i_raw = ke.pair_overlaps(np.repeat(raw.xyz[kb:kb + 1], n, 0), np.repeat(raw.hwl[kb:kb + 1], n, 0),
+                                            np.repeat(raw.ry[kb:kb + 1], n, 0), gt.xyz[cand], gt.hwl[cand], gt.ry[cand])
+                j = int(np.argmax(i_raw))
+                if i_raw[j] >= 0.1:
+                    best, bi = cand[j], float(i_raw[j])
+            if best < 0:
+                rec["fp"] = True
+                recs.append(rec)
+                continue
+            _, i_ref = ke.pair_overlaps(ref.xyz[k:k + 1], ref.hwl[k:k + 1], ref.ry[k:k + 1],
+                                        gt.xyz[best:best + 1], gt.hwl[best:best + 1], gt.ry[best:best + 1])
+            rec.update({"fp": False, "iou_before": bi, "iou_after": float(i_ref[0]),
+                        "precise": bi >= 0.7, "gt_trunc": float(gt.trunc[best]) > 0, "gt_occ": int(gt.occ[best]) >= 1,
+                        "dxy": float(np.hypot(*(ref.xyz[k][[0, 2]] - raw.xyz[kb][[0, 2]]))),
+                        "dyaw": float(abs(ke_wrap(ref.ry[k] - raw.ry[kb]))),
+                        "dl_rel": float(ref.hwl[k][2] / ll - 1.0),
+                        "err_xy_before": float(np.hypot(*(raw.xyz[kb][[0, 2]] - gt.xyz[best][[0, 2]]))),
+                        "err_xy_after": float(np.hypot(*(ref.xyz[k][[0, 2]] - gt.xyz[best][[0, 2]])))})
+            recs.append(rec)
+    return recs
+
+
+def ke_wrap(x):
+    return (x + np.pi) % (2 * np.pi) - np.pi
+
+
+CAUSES = ("border", "occluded", "loose2d", "ratio", "far", "precise", "gt_trunc", "gt_occ")
+
+
+def summarise(recs, typ):
+    rows = []
+    tp = [r for r in recs if not r["fp"] and r["type"] == typ]
+    subsets = [("all", tp)] + [(c, [r for r in tp if r.get(c)]) for c in CAUSES] + \
+        [("none", [r for r in tp if not any(r.get(c) for c in ("border", "occluded", "loose2d", "ratio", "far"))])]
+    for name, sub in subsets:
+        if not sub:
+            rows.append((name, 0, 0, 0, 0, None, None))
+            continue
+        d = np.array([r["iou_after"] - r["iou_before"] for r in sub])
+        rows.append((name, len(sub), int((d > 0.01).sum()), int((d < -0.01).sum()), int((np.abs(d) <= 0.01).sum()),
+                     float(np.median(d)), float(d.mean())))
+    return rows, len([r for r in recs if r["fp"] and r["type"] == typ])
+
+
+def markdown(det, recs, args_txt):
+    out = [f"### refine on {det} (good-kitti {args_txt or 'defaults'}, --no-track vs --no-track --no-refine)", ""]
+    for typ in ("car", "pedestrian"):
+        rows, n_fp = summarise(recs, typ)
+        if rows[0][1] == 0:
+            continue
+        out += [f"{typ.capitalize()}: {rows[0][1]} refined boxes with a ground-truth object, {n_fp} without one", "",
+                "| cause | boxes | better | worse | same | median dIoU3D | mean dIoU3D |", "|---|---:|---:|---:|---:|---:|---:|"]
+        for name, n, b, w, sm, med, mean in rows:
+            if n == 0:
+                out.append(f"| {name} | 0 | | | | | |")
+            else:
+                out.append(f"| {name} | {n} | {b} | {w} | {sm} | {med:+.4f} | {mean:+.4f} |")
+        out.append("")
+    return "\n".join(out)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--good-kitti", required=True)
+    p.add_argument("--root", required=True)
+    p.add_argument("--det3d", default="pointrcnn")
+    p.add_argument("--args", default="", help="extra good-kitti arguments for the refined run")
+    p.add_argument("--work", default="/tmp/good-refine-diag")
+    p.add_argument("--md")
+    p.add_argument("--json")
+    a = p.parse_args(argv)
+    seqs = seqs_of(a.root)
+    extra = shlex.split(a.args)
+    tag = "ref" if not extra else "ref_" + "_".join(x.strip("-") for x in extra)
+    d_ref = run(a, tag, ["--no-track"] + extra, seqs)
+    d_raw = run(a, "raw", ["--no-track", "--no-refine"] + [x for x in extra if False], seqs)
+    recs = analyse(a, seqs, d_ref, d_raw)
+    md = markdown(a.det3d, recs, a.args)
+    print(md)
+    if a.md:
+        open(a.md, "w").write(md + "\n")
+    if a.json:
+        json.dump(recs, open(a.json, "w"), default=lambda v: v.item() if hasattr(v, "item") else str(v))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
