@@ -3,7 +3,9 @@
 """Real-data regression check: good-kitti over every development sequence, baseline and
 defaults, evaluated with tools/eval/kitti_eval.py; fails when the fusion falls below the baseline
 (3D and BEV AP R40, every class and difficulty) or misses the PointRCNN targets (Car moderate
-3D AP +1.0, Pedestrian +5.0), or when the per-sequence counters do not account for every input.
+3D AP +1.0, Pedestrian +5.0), or when the per-sequence counters do not account for every input, or when the
+fusion without the tracker changes a class no 2D detector covers (Cyclist: the same result lines as the
+baseline's, every sequence).
 
     check_kitti_fusion.py GOOD_KITTI DATA_DIR
 Exit 77 (skipped) when DATA_DIR is absent, unless GOOD_NO_SKIP is set (.ci/run sets it): then it fails.
@@ -28,7 +30,7 @@ def main():
     seqs = [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
     res, bad = {}, 0
     with tempfile.TemporaryDirectory() as tmp:
-        for name, extra in (("baseline", ["--baseline"]), ("fused", [])):
+        for name, extra in (("baseline", ["--baseline"]), ("fused", []), ("fused-no-track", ["--no-track"])):
             d = os.path.join(tmp, name)
             os.makedirs(d)
             for s in seqs:
@@ -50,10 +52,20 @@ def main():
                 if lhs != rhs or lhs2 != rhs2 or lhs3 != rhs3:
                     print(f"FAIL {name} {s}: 3D {lhs} != {rhs} or 2D {lhs2} != {rhs2} or unmatched 2D {lhs3} != {rhs3}")
                     bad += 1
+            if name == "fused-no-track":
+                continue  # not evaluated: only its Cyclist lines are checked, below
             js = os.path.join(tmp, name + ".json")
             subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", "eval", "kitti_eval.py"), "--root", root,
                             "--results", d, "--json", js], check=True, stdout=subprocess.DEVNULL)
             res[name] = json.load(open(js))["pooled"]
+        # a class no 2D detector covers (Cyclist with RRC) leaves the fusion as it came: the same lines
+        for s in seqs:
+            cyc = [sorted(ln for ln in open(os.path.join(tmp, name, s + ".txt")) if ln.split()[2] == "Cyclist")
+                   for name in ("baseline", "fused-no-track")]
+            ok = cyc[0] == cyc[1]
+            bad += 0 if ok else 1
+            print(f"{'ok  ' if ok else 'FAIL'} {s} Cyclist, fused --no-track vs baseline: {len(cyc[1])} vs "
+                  f"{len(cyc[0])} boxes, {'identical' if ok else 'different'}")
     for cls in ("Car", "Pedestrian", "Cyclist"):
         for kind in ("3d", "bev"):
             for diff in ("easy", "moderate", "hard"):

@@ -207,6 +207,47 @@ def summarise(recs, typ):
     return rows, len([r for r in recs if r["fp"] and r["type"] == typ])
 
 
+def extent_bias(root, seqs):
+    """RRC's 2D boxes against the labels' 2D boxes (the annotated extent) of the same class, IoU >= 0.7:
+    the median ratio of width and height (1: RRC neither looser nor tighter than the object's extent)."""
+    out = {}
+    for typ in ("car", "pedestrian"):
+        rw, rh, du, dv = [], [], [], []
+        for si, s in enumerate(seqs):
+            gt = ke.read_kitti_file(os.path.join(root, "training", "label_02", s + ".txt"), si, False)
+            cls = "Car" if typ == "car" else "Pedestrian"
+            path = os.path.join(root, "detections", "rrc", cls, s + ".txt")
+            if not os.path.exists(path):
+                continue
+            by = {}
+            for k in range(len(gt)):
+                if gt.type[k] == typ:
+                    by.setdefault(int(gt.frame[k]), []).append(gt.box2d[k])
+            for ln in open(path):
+                p = ln.replace(",", " ").split()
+                if len(p) != 6 or float(p[5]) < 0.5:
+                    continue
+                b = [float(v) for v in p[1:5]]
+                best, bi = None, 0.7
+                for g in by.get(int(p[0]), []):
+                    i = iou2d(b, g)
+                    if i >= bi:
+                        best, bi = g, i
+                if best is None:
+                    continue
+                rw.append((b[2] - b[0]) / max(best[2] - best[0], 1e-3))
+                rh.append((b[3] - b[1]) / max(best[3] - best[1], 1e-3))
+                du.append(0.5 * (b[0] + b[2] - best[0] - best[2]))
+                dv.append(0.5 * (b[1] + b[3] - best[1] - best[3]))
+        if rw:
+            out[typ] = {"n": len(rw), "width_ratio_median": float(np.median(rw)),
+                        "height_ratio_median": float(np.median(rh)),
+                        "width_ratio_p10_p90": [float(np.percentile(rw, 10)), float(np.percentile(rw, 90))],
+                        "height_ratio_p10_p90": [float(np.percentile(rh, 10)), float(np.percentile(rh, 90))],
+                        "centre_du_median_px": float(np.median(du)), "centre_dv_median_px": float(np.median(dv))}
+    return out
+
+
 def markdown(det, recs, args_txt):
     out = [f"### refine on {det} (good-kitti {args_txt or 'defaults'}, --no-track vs --no-track --no-refine)", ""]
     for typ in ("car", "pedestrian"):
@@ -241,6 +282,13 @@ def main(argv=None):
     d_raw = run(a, "raw", ["--no-track", "--no-refine"] + [x for x in extra if False], seqs)
     recs = analyse(a, seqs, d_ref, d_raw)
     md = markdown(a.det3d, recs, a.args)
+    eb = extent_bias(a.root, seqs)
+    md += "\n\nRRC's 2D boxes (score >= 0.5) against the labels' 2D boxes (IoU >= 0.7), medians (p10-p90):\n\n" + \
+        "| class | pairs | width ratio | height ratio | centre du, dv (px) |\n|---|---:|---|---|---|\n" + \
+        "".join(f"| {t} | {v['n']} | {v['width_ratio_median']:.3f} ({v['width_ratio_p10_p90'][0]:.3f}-"
+                f"{v['width_ratio_p10_p90'][1]:.3f}) | {v['height_ratio_median']:.3f} "
+                f"({v['height_ratio_p10_p90'][0]:.3f}-{v['height_ratio_p10_p90'][1]:.3f}) | "
+                f"{v['centre_du_median_px']:+.2f}, {v['centre_dv_median_px']:+.2f} |\n" for t, v in eb.items())
     print(md)
     if a.md:
         open(a.md, "w").write(md + "\n")
