@@ -55,6 +55,33 @@ FAMILIES = {
     "maxeval": [("default", []), ("maxeval-20", ["--maxeval", "20"]), ("maxeval-100", ["--maxeval", "100"])],
     "gate": [("default", []), ("gate-iou-0", ["--gate-iou", "0"]), ("gate-iou-0.3", ["--gate-iou", "0.3"])],
 }
+
+
+def _grid(*axes):
+    """The product of axes, each a list of (name, args): one candidate per combination."""
+    out = [("", [])]
+    for axis in axes:
+        out = [((n + "+" + m).strip("+"), a + b) for n, a in out for m, b in axis]
+    return [(n or "default", a) for n, a in out]
+
+
+# the refine gates (docs/stages/refine.md): none (the paper), off the image border, and also only where the
+# 2D box disagrees with the detection's projection (IoU < 0.9)
+_GATES = [("", []), ("border", ["--refine-border", "2"]),
+          ("gated", ["--refine-border", "2", "--refine-iou2d-max", "0.9"])]
+# the defaults of every stage a user sets per detector, chosen together (issue 13): what the folds choose
+FAMILIES["refine-gates"] = _GATES + [("agree0.85", ["--refine-iou2d-max", "0.85"]),
+                                     ("agree0.9", ["--refine-iou2d-max", "0.9"]),
+                                     ("min0.5", ["--refine-border", "2", "--refine-iou2d-max", "0.9",
+                                                 "--refine-iou2d-min", "0.5"]),
+                                     ("ratio-tol0.1", ["--ratio-tol", "0.1"]), ("no-refine", ["--no-refine"])]
+FAMILIES["joint-pointrcnn"] = _grid(_GATES,
+                                    [("", []), ("kodcar0.95", ["--kod-thr", "Car=0.95"]), ("nokod", ["--no-kod"])],
+                                    [("", []), ("b0.9", ["--score-boost", "0.9"])])
+FAMILIES["joint-pointgnn"] = _grid(_GATES, [("", []), ("nokod", ["--no-kod"])],
+                                   [("", []), ("b0.75", ["--score-fuse", "boost"]),
+                                    ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
+                                    ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])])
 OBJECTIVE_CLASS = {"car": "Car", "ped": "Pedestrian", "cyc": "Cyclist"}
 CLASSES = ("Car", "Pedestrian", "Cyclist")
 KINDS = ("3d", "bev")
