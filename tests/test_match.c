@@ -1,5 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Matching: the paper's mutual model on hand-made cases, one-sided, gates, edges. */
+#include <string.h>
+
 #include "good_test.h"
 
 #include "good/good_match.h"
@@ -112,6 +114,44 @@ static void test_match_class_gate_blocks_other_class(void **state)
     assert_int_equal(n, 0);
 }
 
+/* Eq. 6 over every 2D box (the paper, norm_per_class = false) against the
+ * per-class sums. One 2D car box b0; the car's 3D box c0 projects 16 px from
+ * it, a pedestrian's 3D box c1 1 px from it (a pedestrian in front of the
+ * car). Per class, c0-b0 is a lone pair: conf 1. The paper, a = 0.5:
+ *   w00 = 16^-0.5 = 1/4, w10 = 1; row sums 1/4 and 1, column sum 5/4
+ *   P_0(0) = 1, P_0(c0) = 1/5: sqrt(P P) = sqrt(1/5) = 0.4472 (c0-b0)
+ *   P_1(0) = 1, P_0(c1) = 4/5: sqrt(P P) = sqrt(4/5) = 0.8944 (c1-b0, other class)
+ *   conf(c0) = 1 - sqrt(1/5) = 0.5528 > conf(c0,b0): c0 stays unmatched;
+ *   conf(c1) = 1 - sqrt(4/5) = 0.1056, conf(b0) = 1 - sqrt(1/5) - sqrt(4/5) = -0.3416
+ * (the per-class conf(b0) would be 0, the old mixed variant's 1 - sqrt(1/5)).
+ * conf(i), conf(j) are read from the state after the step (white box). */
+static void test_match_paper_eq6_sums_over_every_class(void **state)
+{
+    good_match_cand_t c[2] = {cand(116, 100, 0), cand(101, 100, 1)};
+    good_box2d_t b = box(100, 100, 0);
+    good_match_pair_t out[4];
+    size_t n;
+    (void)state;
+    c[1].idx = 1;
+    assert_int_equal(good_match_step(&g_st, c, 2, &b, 1, out, 4, &n), GOOD_OK);
+    assert_int_equal(n, 1);
+    assert_int_equal(out[0].cand, 0);
+    assert_int_equal(out[0].box2d, 0);
+    good_assert_near_d(out[0].conf, 1.0, 1e-6);
+    good_assert_near_d(g_st.row[0], 0.0, 1e-6); /* conf(c0) */
+    good_assert_near_d(g_st.row[1], 1.0, 1e-6); /* conf(c1): no box of its class */
+    good_assert_near_d(g_st.col[0], 0.0, 1e-6); /* conf(b0) */
+    g_cfg.norm_per_class = false;
+    assert_int_equal(good_match_step(&g_st, c, 2, &b, 1, out, 4, &n), GOOD_OK);
+    g_cfg.norm_per_class = true;
+    assert_int_equal(n, 0);
+    good_assert_near_d(g_st.w[0], sqrt(0.2), 1e-6); /* conf(c0,b0) */
+    good_assert_near_d(g_st.w[1], 0.0, 1e-6);       /* conf(c1,b0): class-gated */
+    good_assert_near_d(g_st.row[0], 1.0 - sqrt(0.2), 1e-6);
+    good_assert_near_d(g_st.row[1], 1.0 - sqrt(0.8), 1e-6);
+    good_assert_near_d(g_st.col[0], 1.0 - sqrt(0.2) - sqrt(0.8), 1e-6);
+}
+
 static void test_match_coincident_centres_are_finite(void **state)
 {
     good_match_cand_t c[2] = {cand(100, 100, 0), cand(100, 100, 0)};
@@ -177,7 +217,7 @@ static void test_match_bad_config_rejected(void **state)
 }
 
 /* Many boxes: each 2D box near its 3D box plus clutter; mutual matching finds
- * every true pair and never one 2D box twice. */
+ * every true pair and never one 2D box twice, in both normalisations. */
 static void test_match_many_pairs_one_to_one(void **state)
 {
     static good_match_cand_t c[40];
@@ -201,13 +241,22 @@ static void test_match_many_pairs_one_to_one(void **state)
     }
     print_message("40 pairs, 2 classes, per-class normalisation: %zu matched, %zu right\n", n, right);
     assert_int_equal(right, 40);
-    /* the literal reading (normalised over both classes) loses most of them:
-     * the other class inflates conf(i) */
+    /* the paper exactly (eq. 3-7 normalised over both classes) finds them all
+     * too; only the earlier mixed variant (sums over both classes, conf(i)
+     * over the same class) lost 38 of them */
     g_cfg.norm_per_class = false;
     assert_int_equal(good_match_step(&g_st, c, 40, b, 40, out, 40, &n), GOOD_OK);
-    print_message("the same, normalised over every box: %zu matched\n", n);
-    assert_true(n < 40);
     g_cfg.norm_per_class = true;
+    memset(seen, 0, sizeof seen);
+    right = 0;
+    for (i = 0; i < n; i++) {
+        assert_int_equal(seen[out[i].box2d], 0);
+        seen[out[i].box2d] = 1;
+        right += out[i].cand == out[i].box2d;
+    }
+    print_message("the same, the paper's normalisation over every box: %zu matched, %zu right\n", n, right);
+    assert_int_equal(n, 40);
+    assert_int_equal(right, 40);
 }
 
 int main(void)
@@ -217,6 +266,7 @@ int main(void)
         cmocka_unit_test(test_match_two_by_two_exact),
         cmocka_unit_test(test_match_gate_removes_mass_before_normalising),
         cmocka_unit_test(test_match_class_gate_blocks_other_class),
+        cmocka_unit_test(test_match_paper_eq6_sums_over_every_class),
         cmocka_unit_test(test_match_coincident_centres_are_finite),
         cmocka_unit_test(test_match_one_sided_shares_a_2d_box),
         cmocka_unit_test(test_match_empty_sides_and_capacity),

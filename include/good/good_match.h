@@ -8,20 +8,27 @@
  * Mutual-sided nearest-neighbour probability model (GOOD, eq. 3-7), with
  * d_ij the pixel distance between the projected centre of 3D box i and the
  * centre of 2D box j:
- *   P_i(j) = d_ij^-a / sum_k d_ik^-a      (3D side)
- *   P_j(i) = d_ij^-a / sum_k d_kj^-a      (2D side)
- * where k runs over the boxes of the same class (norm_per_class, default)
- * or over every box of the other side (the literal reading; with several
- * classes in a frame the other classes then inflate conf(i) and conf(j) and
- * suppress true matches, see docs/stages/match.md).
- *   conf(i,j) = sqrt(P_i(j) P_j(i)) if the classes agree, else 0
- * A pair that fails the optional physical gate is removed before the
- * normalisation (it takes no probability mass).
- *   conf(i) = 1 - sum_k conf(i,k),  conf(j) = 1 - sum_k conf(k,j)
+ *   P_i(j) = d_ij^-a / sum_k d_ik^-a      (3D side, eq. 3)
+ *   P_j(i) = d_ij^-a / sum_k d_kj^-a      (2D side, eq. 4)
+ *   conf(i,j) = sqrt(P_i(j) P_j(i))       (eq. 5)
+ *   conf(i) = 1 - sum_k sqrt(P_i(k) P_k(i)),  conf(j) likewise   (eq. 6)
  * In the (m+1) x (n+1) matrix of these, i and j match when conf(i,j) is the
- * maximum of its row and of its column. The one-sided variant matches each
- * 3D box to its nearest same-class 2D box (a 2D box may then be taken by
- * several 3D boxes).
+ * maximum of its row and of its column (eq. 7); a pair of two classes never
+ * matches (its conf(i,j) counts as 0 in the matrix). Two normalisations:
+ *  - norm_per_class = true (default): every k above runs over the boxes of
+ *    the same class only, each class is matched on its own;
+ *  - norm_per_class = false: the paper exactly: the sums of eq. 3, 4 and 6
+ *    run over every box of the other side, whatever its class: a nearby
+ *    box of another class takes probability mass from the true pair, and
+ *    its own term counts in conf(i) and conf(j) though it cannot match.
+ * The optional physical gates (gate_iou, gate_rel) remove a pair before the
+ * normalisation in both modes: it takes no mass in eq. 3, 4 and does not
+ * count in eq. 6. With the default gate_iou the paper's mode therefore only
+ * feels the other classes' boxes that overlap the projected cuboid.
+ * Measured on KITTI and a synthetic case: docs/stages/match.md.
+ * The one-sided variant matches each 3D box to its nearest same-class 2D box
+ * (a 2D box may then be taken by several 3D boxes); its conf is P_i(j), with
+ * the same two normalisations of eq. 3.
  */
 #include "good/good_types.h"
 
@@ -57,7 +64,7 @@ typedef struct good_match_config {
     float min_dist_px;      /**< distances below this count as this (coincident centres), > 0; default 0.01 */
     float gate_rel;         /**< physical gate: d_ij <= gate_rel * diagonal of the 2D box; <= 0 off */
     float gate_iou;         /**< physical gate: IoU(projected rect, 2D box) >= gate_iou; <= 0 off; default 0.1 */
-    bool norm_per_class;    /**< normalise the probabilities within each class; default true */
+    bool norm_per_class;    /**< true (default): normalise within each class; false: over every box, the paper's eq. 3-7 exactly */
 } good_match_config_t;
 
 /** Work memory of one matching call (the (m+1) x (n+1) matrix and sums). */

@@ -99,13 +99,15 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
         st->col[j] = 0.0f;
         st->used2d[j] = 0;
     }
-    /* w_ij = d_ij^-a and the row / column sums over every pair */
+    /* w_ij = d_ij^-a and the row / column sums: per class, over the same
+     * class's boxes only; in the paper's mode, over every box (eq. 3, 4) */
     for (i = 0; i < m; i++) {
         float rs = 0.0f;
         for (j = 0; j < n; j++) {
             float v = 0.0f;
-            /* gated pairs (other class with norm_per_class, or failing the
-             * physical gate) take no probability mass */
+            /* pairs left out of the normalisation (another class with
+             * norm_per_class; any class failing the physical gate) take no
+             * probability mass */
             if (!cfg->norm_per_class || cands[i].class_id == boxes[j].class_id) {
                 const float d = centre_dist(&cands[i], &boxes[j], cfg->min_dist_px);
                 if (gate_ok(cfg, &cands[i], &boxes[j], d)) {
@@ -118,17 +120,20 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
         }
         st->row[i] = rs;
     }
-    /* conf(i,j) = sqrt(P_i(j) P_j(i)) = w / sqrt(row_i col_j), class- and gate-checked */
+    /* sqrt(P_i(j) P_j(i)) = w / sqrt(row_i col_j), for every pair with mass */
     for (i = 0; i < m; i++) {
         for (j = 0; j < n; j++) {
             float c = 0.0f;
-            if (cands[i].class_id == boxes[j].class_id && w[i * n + j] > 0.0f) {
+            if (w[i * n + j] > 0.0f) {
                 c = w[i * n + j] / sqrtf(st->row[i] * st->col[j]);
             }
             w[i * n + j] = c;
         }
     }
-    /* conf(i) and conf(j): what is left for "no match" */
+    /* conf(i) = 1 - sum_k sqrt(P_i(k) P_k(i)) and conf(j) likewise (eq. 6),
+     * over every pair with mass: in the paper's mode the other classes' pairs
+     * count here too. Then the class gate: conf(i,j) of another class's pair
+     * is 0, it cannot match (in the per-class mode it already is). */
     for (j = 0; j < n; j++) {
         st->col[j] = 1.0f;
     }
@@ -137,6 +142,9 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
         for (j = 0; j < n; j++) {
             r -= w[i * n + j];
             st->col[j] -= w[i * n + j];
+            if (cands[i].class_id != boxes[j].class_id) {
+                w[i * n + j] = 0.0f;
+            }
         }
         st->row[i] = r;
     }
