@@ -25,7 +25,9 @@
  * normalisation in both modes: it takes no mass in eq. 3, 4 and does not
  * count in eq. 6. With the default gate_iou the paper's mode therefore only
  * feels the other classes' boxes that overlap the projected cuboid.
- * Measured on KITTI and a synthetic case: docs/stages/match.md.
+ * Measured (docs/stages/match.md): on the KITTI development sequences with
+ * the default gate the two differ in 19 of 19015 matches (AP within 0.02);
+ * without the gate the paper's mode matches 7.6 % fewer pairs.
  * The one-sided variant matches each 3D box to its nearest same-class 2D box
  * (a 2D box may then be taken by several 3D boxes); its conf is P_i(j), with
  * the same two normalisations of eq. 3.
