@@ -10,6 +10,7 @@ void fuse_cli_usage(FILE *f)
 {
     fputs("  stage switches: --no-kod --no-refine --no-add --no-track --baseline (every stage off)\n"
           "  --matching one-sided|mutual   (default mutual)\n"
+          "  --match-norm class|paper      (default class: eq. 3-7 within each class; paper: over every box)\n"
           "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
           "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
@@ -161,6 +162,11 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
     else if (ARG("--matching")) {
         if (strcmp(v, "one-sided") == 0) cfg->match.mode = GOOD_MATCH_ONE_SIDED;
         else if (strcmp(v, "mutual") == 0) cfg->match.mode = GOOD_MATCH_MUTUAL;
+        else goto bad;
+    }
+    else if (ARG("--match-norm")) {
+        if (strcmp(v, "class") == 0) cfg->match.norm_per_class = true;
+        else if (strcmp(v, "paper") == 0) cfg->match.norm_per_class = false;
         else goto bad;
     }
     else if (ARG("--alpha")) cfg->match.alpha = strtof(v, NULL);

@@ -52,6 +52,8 @@ FAMILIES = {
     "track": [("default", []), ("no-track", ["--no-track"])],
     "kod": [("default", []), ("no-kod", ["--no-kod"])],
     "matching": [("default", []), ("one-sided", ["--matching", "one-sided"])],
+    "match-norm": [("default", []), ("paper", ["--match-norm", "paper"]),
+                   ("paper-gate-iou-0", ["--match-norm", "paper", "--gate-iou", "0"])],
     "maxeval": [("default", []), ("maxeval-20", ["--maxeval", "20"]), ("maxeval-100", ["--maxeval", "100"])],
     "gate": [("default", []), ("gate-iou-0", ["--gate-iou", "0"]), ("gate-iou-0.3", ["--gate-iou", "0.3"])],
 }
