@@ -122,12 +122,11 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
     }
     /* sqrt(P_i(j) P_j(i)) = w / sqrt(row_i col_j), for every pair with mass */
     for (i = 0; i < m; i++) {
+        float *wi = &w[i * n];
         for (j = 0; j < n; j++) {
-            float c = 0.0f;
-            if (w[i * n + j] > 0.0f) {
-                c = w[i * n + j] / sqrtf(st->row[i] * st->col[j]);
+            if (wi[j] > 0.0f) {
+                wi[j] /= sqrtf(st->row[i] * st->col[j]);
             }
-            w[i * n + j] = c;
         }
     }
     /* conf(i) = 1 - sum_k sqrt(P_i(k) P_k(i)) and conf(j) likewise (eq. 6),
@@ -138,12 +137,13 @@ static size_t match_mutual(good_match_state_t *st, const good_match_cand_t *cand
         st->col[j] = 1.0f;
     }
     for (i = 0; i < m; i++) {
+        float *wi = &w[i * n];
         float r = 1.0f;
         for (j = 0; j < n; j++) {
-            r -= w[i * n + j];
-            st->col[j] -= w[i * n + j];
+            r -= wi[j];
+            st->col[j] -= wi[j];
             if (cands[i].class_id != boxes[j].class_id) {
-                w[i * n + j] = 0.0f;
+                wi[j] = 0.0f;
             }
         }
         st->row[i] = r;
