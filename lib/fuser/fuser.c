@@ -27,9 +27,13 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
      * 72.6 on 0001 frames 0-30, docs/stages/add.md), so by default a frame
      * without a grid has no ground term (refine_on_plane). */
     cfg->refine_on_plane = false;
-    cfg->refine_gate_iou2d_min = 0.0f; /* the paper: every matched box is refined */
+    /* The refine gates (docs/stages/refine.md): the paper refines every matched box (min 0, max 1, border -1).
+     * A 2D box cut by the image border moved refined boxes away from the object (PointRCNN: 461 of 1199 such
+     * boxes worse in 3D IoU, 241 better); skipping those is what the leave-one-sequence-out folds chose
+     * (10 of 11) for PointRCNN + RRC (docs/EVALUATION.md). */
+    cfg->refine_gate_iou2d_min = 0.0f;
     cfg->refine_gate_iou2d_max = 1.0f;
-    cfg->refine_gate_border_px = -1.0f;
+    cfg->refine_gate_border_px = 2.0f;
     cfg->enable_match = true;
     cfg->enable_refine = true;
     cfg->enable_kod = true;
@@ -54,7 +58,7 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     cfg->score2d.offset = 0.0f;
     cfg->score2d.scale = 1.0f;
     cfg->score_fuse = GOOD_FUSE_BOOST;
-    cfg->score_boost = 0.75f;
+    cfg->score_boost = 0.9f; /* chosen with the gates by the folds (0.75 before: Car 90.48 -> 90.70 in-sample) */
     /* KITTI: the Velodyne is 1.73 m above the road; the same plane as ground.plane (good_fuser_init checks) */
     cfg->ground_plane[0] = cfg->ground.plane[0];
     cfg->ground_plane[1] = cfg->ground.plane[1];

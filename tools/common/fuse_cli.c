@@ -9,6 +9,7 @@
 void fuse_cli_usage(FILE *f)
 {
     fputs("  stage switches: --no-kod --no-refine --no-add --no-track --baseline (every stage off)\n"
+          "              --kod (keep-or-delete on where the detector's default is off: pointgnn)\n"
           "  --matching one-sided|mutual   (default mutual)\n"
           "  --match-norm class|paper      (default class: eq. 3-7 within each class; paper: over every box)\n"
           "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
@@ -21,6 +22,7 @@ void fuse_cli_usage(FILE *f)
           "              --add-steps N  --add-step M  --add-min-points N  --add-explained-iou I  --add-camera-only\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL  --ratio-tol T (shape prior dead zone)\n"
           "              --refine-iou2d-min I  --refine-iou2d-max I  --refine-border PX (refine gates; off: 0 1 -1)\n"
+          "              --refine-paper (the paper's refine: every matched box, the gates off)\n"
           "              --track-box detection|filtered  --track-assign greedy|hungarian (every class)\n"
           "              --track-tentative-scale S  --track-coast N  --track-coast-decay D  --track-fallback M\n"
           "              --track-class CLASS.FIELD=V (min_hits max_age coast coast_min_hits\n"
@@ -38,13 +40,19 @@ void fuse_cli_init(fuse_cli_t *o, int argc, char **argv)
     good_track_config_default(&o->track_cfg);
     for (i = 1; i + 1 < argc; i++) {
         if (strcmp(argv[i], "--det3d") == 0 && strcmp(argv[i + 1], "pointgnn") == 0) {
-            /* Point-GNN's raw scores are about 0..160; on the dev sequences noisy-OR
-             * ranked best, and keep-or-delete above 0.3 cost BEV hard AP (docs/EVALUATION.md) */
+            /* Point-GNN's raw scores are about 0..160. Chosen by leave-one-sequence-out folds on the dev
+             * sequences (crossval.py --family joint-pointgnn, 9 of 11 folds; docs/EVALUATION.md): refine only
+             * where the 2D box disagrees with the projection (IoU < 0.9) and is off the border, no
+             * keep-or-delete, the score s3 + 0.95 (1 - s3) s2. Noisy-OR (in-sample best pooled) lost on 5 of
+             * the 11 sequences. */
             o->cfg.score3d.kind = GOOD_SCORE_LOGISTIC;
             o->cfg.score3d.offset = 25.0f; /* about the median raw score: 0.5 */
             o->cfg.score3d.scale = 20.0f;  /* the 90th percentile (95) maps to 0.97, not to 1 - 1e-7 */
-            o->cfg.score_fuse = GOOD_FUSE_NOISY_OR;
-            o->cfg.kod_threshold[GOOD_CLASS_CAR] = 0.3f;
+            o->cfg.score_fuse = GOOD_FUSE_BOOST;
+            o->cfg.score_boost = 0.95f;
+            o->cfg.enable_kod = false;
+            o->cfg.refine_gate_iou2d_max = 0.9f;
+            o->cfg.refine_gate_border_px = 2.0f;
         }
     }
 }
@@ -77,10 +85,17 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
     else if (ARG("--objects")) o->objects_path = v;
     else if (strcmp(a, "--quiet") == 0) o->quiet = 1;
     else if (strcmp(a, "--no-kod") == 0) cfg->enable_kod = false;
+    else if (strcmp(a, "--kod") == 0) cfg->enable_kod = true; /* Point-GNN's default is off */
     else if (strcmp(a, "--no-refine") == 0) cfg->enable_refine = false;
     else if (strcmp(a, "--no-add") == 0) cfg->enable_add = false;
     else if (strcmp(a, "--no-ground") == 0) cfg->enable_ground = false;
     else if (strcmp(a, "--refine-on-plane") == 0) cfg->refine_on_plane = true;
+    else if (strcmp(a, "--refine-paper") == 0) { /* the paper's refine: every matched box, no gate */
+        cfg->refine_gate_iou2d_min = 0.0f;
+        cfg->refine_gate_iou2d_max = 1.0f;
+        cfg->refine_gate_border_px = -1.0f;
+        cfg->refine.ratio_tol = 0.0f;
+    }
     else if (strcmp(a, "--add-camera-only") == 0) cfg->add.camera_only = true;
     else if (ARG("--add-mode")) {
         if (strcmp(v, "paper") == 0) cfg->add.mode = GOOD_ADD_PAPER;
