@@ -183,8 +183,16 @@ static void test_fuser_refine_gates(void **state)
     fr.cam[0].boxes = b2;
     fr.cam[0].n_boxes = 2;
     fr.cam[0].present = fr.cam[1].present = true;
-    /* gates off: both refined and moved */
+    /* the default gates off the border: the truncated box passes */
+    assert_true(g_cfg.refine_gate_border_px == 2.0f);
     assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 4, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(s.n_refine_gated, 1);
+    /* the gates off (the paper): both refined and moved */
+    cfg.refine_gate_border_px = -1.0f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(good_fuser_step(&f, &fr, out, 4, &n, &s), GOOD_OK);
     check_identity(&s);
     assert_int_equal(s.n_refined, 2);
     assert_int_equal(s.n_refine_gated, 0);
@@ -193,7 +201,7 @@ static void test_fuser_refine_gates(void **state)
     }
     assert_true(fabsf(out[0].box.size_m[0] - b3[out[0].idx_3d].size_m[0]) +
                     fabsf(out[1].box.size_m[0] - b3[out[1].idx_3d].size_m[0]) > 0.01f);
-    /* gates on: both pass unchanged, one for each gate */
+    /* both gates on: both pass unchanged, one for each gate */
     cfg.refine_gate_iou2d_max = 0.9f;
     cfg.refine_gate_border_px = 2.0f;
     assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
