@@ -84,6 +84,12 @@ FAMILIES["joint-pointgnn"] = _grid(_GATES, [("", []), ("nokod", ["--no-kod"])],
                                    [("", []), ("b0.75", ["--score-fuse", "boost"]),
                                     ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
                                     ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])])
+FAMILIES["w-ratio"] = [("default", []), ("w-ratio-0", ["--w-ratio", "0"]), ("w-ratio-0.6", ["--w-ratio", "0.6"]),
+                       ("w-ratio-2.4", ["--w-ratio", "2.4"]), ("ratio-tol-0.1", ["--ratio-tol", "0.1"])]
+FAMILIES["bounds"] = [("default", []),
+                      ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"]),
+                      ("size-0.1", ["--bound-size", "0.1"]), ("xy-0.5", ["--bound-xy", "0.5"]),
+                      ("wide", ["--bound-xy", "2", "--bound-yaw", "0.6", "--bound-size", "0.4"])]
 OBJECTIVE_CLASS = {"car": "Car", "ped": "Pedestrian", "cyc": "Cyclist"}
 CLASSES = ("Car", "Pedestrian", "Cyclist")
 KINDS = ("3d", "bev")

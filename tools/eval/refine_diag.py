@@ -248,6 +248,26 @@ def extent_bias(root, seqs):
     return out
 
 
+IOU_TH = {"car": 0.7, "pedestrian": 0.5}
+
+
+def agreement_rows(recs, typ):
+    """By the IoU of the 2D box with the detection's projected rectangle (what the gate reads): boxes, mean
+    change of 3D IoU, and the boxes the refine pushed across the class's AP threshold, up and down."""
+    tp = [r for r in recs if not r["fp"] and r["type"] == typ]
+    th = IOU_TH.get(typ, 0.5)
+    rows = []
+    for lo, hi in ((0.0, 0.5), (0.5, 0.7), (0.7, 0.8), (0.8, 0.9), (0.9, 1.01)):
+        sub = [r for r in tp if lo <= r["iou2d_before"] < hi]
+        if not sub:
+            continue
+        d = np.array([r["iou_after"] - r["iou_before"] for r in sub])
+        up = sum(1 for r in sub if r["iou_before"] < th <= r["iou_after"])
+        down = sum(1 for r in sub if r["iou_after"] < th <= r["iou_before"])
+        rows.append((f"[{lo:.1f}, {min(hi, 1.0):.1f}{']' if hi > 1 else ')'}", len(sub), float(d.mean()), up, down))
+    return rows
+
+
 def markdown(det, recs, args_txt):
     out = [f"### refine on {det} (good-kitti {args_txt or 'defaults'}, --no-track vs --no-track --no-refine)", ""]
     for typ in ("car", "pedestrian"):
@@ -261,6 +281,11 @@ def markdown(det, recs, args_txt):
                 out.append(f"| {name} | 0 | | | | | |")
             else:
                 out.append(f"| {name} | {n} | {b} | {w} | {sm} | {med:+.4f} | {mean:+.4f} |")
+        out += ["", f"{typ.capitalize()} by the agreement of the 2D box with the detection's projection (IoU2D), "
+                f"and the boxes pushed across the AP threshold (3D IoU {IOU_TH.get(typ, 0.5)}):", "",
+                "| IoU2D | boxes | mean dIoU3D | pushed above | pushed below |", "|---|---:|---:|---:|---:|"]
+        for rng, n, mean, up, down in agreement_rows(recs, typ):
+            out.append(f"| {rng} | {n} | {mean:+.4f} | {up} | {down} |")
         out.append("")
     return "\n".join(out)
 
