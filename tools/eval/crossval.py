@@ -90,6 +90,12 @@ FAMILIES["bounds"] = [("default", []),
                       ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"]),
                       ("size-0.1", ["--bound-size", "0.1"]), ("xy-0.5", ["--bound-xy", "0.5"]),
                       ("wide", ["--bound-xy", "2", "--bound-yaw", "0.6", "--bound-size", "0.4"])]
+# the second joint pass (over the defaults the first chose): match gate, refine's trust region, prior, budget
+FAMILIES["joint-refine"] = _grid([("", []), ("g0.3", ["--gate-iou", "0.3"])],
+                                 [("", []), ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15",
+                                                       "--bound-size", "0.1"])],
+                                 [("", []), ("wr0.6", ["--w-ratio", "0.6"])],
+                                 [("", []), ("me20", ["--maxeval", "20"])])
 OBJECTIVE_CLASS = {"car": "Car", "ped": "Pedestrian", "cyc": "Cyclist"}
 CLASSES = ("Car", "Pedestrian", "Cyclist")
 KINDS = ("3d", "bev")
