@@ -133,6 +133,35 @@ def objective(res, seqs, classes):
     return total
 
 
+def choose(cands, seqs, score):
+    """Leave-one-sequence-out: for each held-out sequence, the candidate of cands with the highest
+    score(candidate, training sequences) (the first on a tie)."""
+    return {s: max(cands, key=lambda c: score(c, [t for t in seqs if t != s])) for s in seqs}
+
+
+def seq_stats(base, r, seqs, classes):
+    """Per sequence against the baseline: the Car 3D moderate gains, the worst (seq, gain), the number of
+    sequences below the baseline on Car 3D moderate, and on any class, difficulty, 3D or BEV."""
+    worst, below_car, below_any, gains = None, 0, 0, []
+    for s in seqs:
+        bc, rc = ap(base, "Car", seq=s), ap(r, "Car", seq=s)
+        if bc is not None and rc is not None:
+            dlt = rc - bc
+            gains.append(dlt)
+            if worst is None or dlt < worst[1]:
+                worst = (s, dlt)
+            below_car += dlt < -1e-9
+        any_below = False
+        for c in classes:
+            for k in KINDS:
+                for df in DIFFS:
+                    b_, r_ = ap(base, c, k, df, s), ap(r, c, k, df, s)
+                    if b_ is not None and r_ is not None and r_ < b_ - 1e-9:
+                        any_below = True
+        below_any += any_below
+    return gains, worst, below_car, below_any
+
+
 def assemble(folder, picks, seqs):
     """A results folder whose SEQ.txt is the picked candidate's output for SEQ (links)."""
     os.makedirs(folder, exist_ok=True)
@@ -207,9 +236,7 @@ def main(argv=None):
             r = ke.evaluate(a.root, res[name][0], seqs=train, classes=obj_classes)
             return sum(ap(r, c) or 0.0 for c in obj_classes)
 
-        for s in seqs:  # fold: s held out
-            train = [t for t in seqs if t != s]
-            best = max(cands, key=lambda c: score(c[0], train))[0]
+        for s, best in choose([n for n, _ in cands], seqs, score).items():  # fold: s held out
             chosen[s] = best
             picks[s] = res[best][0]
         cv_dir = assemble(os.path.join(a.work, det, f"cv-{fam}-{a.select}"), picks, seqs)
@@ -233,23 +260,7 @@ def main(argv=None):
         lines.append("|" + "---|" * len(hdr))
         fam_json = {"chosen": chosen, "rows": {}}
         for name, r, kind in rows:
-            worst, below_car, below_any, gains = None, 0, 0, []
-            for s in seqs:
-                bc, rc = ap(base, "Car", seq=s), ap(r, "Car", seq=s)
-                if bc is not None and rc is not None:
-                    dlt = rc - bc
-                    gains.append(dlt)
-                    if worst is None or dlt < worst[1]:
-                        worst = (s, dlt)
-                    below_car += dlt < -1e-9
-                any_below = False
-                for c in report_classes:
-                    for k in KINDS:
-                        for df in DIFFS:
-                            b_, r_ = ap(base, c, k, df, s), ap(r, c, k, df, s)
-                            if b_ is not None and r_ is not None and r_ < b_ - 1e-9:
-                                any_below = True
-                below_any += any_below
+            gains, worst, below_car, below_any = seq_stats(base, r, seqs, report_classes)
             cells = [name, kind] + [fmt(ap(r, c), ap(base, c) if name != "baseline" else None)
                                     for c in report_classes] + \
                     [fmt(ap(r, c, "bev"), ap(base, c, "bev") if name != "baseline" else None)
