@@ -100,6 +100,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(house_layout PROPERTIES LABELS unit)
   add_test(NAME kitti_eval_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/test_kitti_eval.py)
   set_tests_properties(kitti_eval_pytest PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+  # the fold selection of ladder.py --crossval and crossval.py, on synthetic per-sequence numbers (no data)
+  add_test(NAME ladder_cv_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/test_ladder_cv.py)
+  set_tests_properties(ladder_cv_pytest PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
   if(NOT GOOD_SANITIZE)
     add_test(NAME kitti_fusion_vs_baseline
              COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_kitti_fusion.py $<TARGET_FILE:good-kitti>
