@@ -32,6 +32,22 @@ def test_choose_tie_takes_the_first():
     assert cv.choose(["u", "v"], SEQS, lambda n, t: 0.0) == {s: "u" for s in SEQS}
 
 
+def test_stable_rejects_a_gain_one_sequence_carries():
+    # five sequences; "big" beats the reference "ref" by a lot on one sequence only, "even" by a little on every one
+    seqs = ["s1", "s2", "s3", "s4", "s5"]
+    val = {"ref": {s: 10.0 for s in seqs}, "big": dict({s: 9.9 for s in seqs}, s1=20.0),
+           "even": {s: 10.2 for s in seqs}}
+    score = mean_score(val)
+    # by the mean alone "big" wins every fold that trains on s1
+    plain = cv.choose(["ref", "big", "even"], seqs, score)
+    assert all(plain[s] == "big" for s in seqs if s != "s1") and plain["s1"] == "even"
+    # with the stability rule "big" cannot compete (drop s1 and it loses), "even" wins everywhere
+    assert cv.choose(["ref", "big", "even"], seqs, score, stable=True) == {s: "even" for s in seqs}
+    # and with only "big" against the reference, the reference stays
+    assert cv.choose(["ref", "big"], seqs, score, stable=True) == {s: "ref" for s in seqs}
+    assert cv.stable_over("even", "ref", seqs, score) and not cv.stable_over("big", "ref", seqs, score)
+
+
 def test_select_extends_each_folds_own_choice():
     steps = ladder.cv_select(RUNGS, SEQS, mean_score(VAL))
     assert steps[0] == {"a": ("y",), "b": ("y",), "c": ("x",)}

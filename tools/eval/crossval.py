@@ -22,6 +22,12 @@ Objective (on the training sequences of a fold), summed over the objective class
           default cannot win on one long sequence;
   pooled: the moderate 3D AP R40 of the training sequences pooled, the figure the headline reports
           (one more evaluation per candidate and fold).
+Stability (default; --no-stable turns it off): a family's first candidate is its reference (the paper's
+version, or the settings before the change), and another candidate competes in a fold only where it beats the
+reference on every subset of the fold's training sequences that leaves one more sequence out. Measured why:
+by the per-sequence mean alone, PointRCNN's folds chose maxeval 20 over 50 on the strength of one sequence
+(0007 Pedestrian 16.74 -> 19.85, while 0017 lost 1.55 and the pooled Pedestrian AP 1.2): a gain one sequence
+carries is what "never tune to a single sequence" forbids.
 Progress goes to stderr.
 
 Caveat, measured: where the folds choose different candidates, the pooled figure of the put-together
@@ -67,35 +73,45 @@ def _grid(*axes):
     return [(n or "default", a) for n, a in out]
 
 
+# The joint families spell every flag out, so that they mean the same whatever good-kitti's defaults are; each
+# family's first candidate is the reference that the stability rule compares with (the defaults before issue 13).
 # the refine gates (docs/stages/refine.md): none (the paper), off the image border, and also only where the
 # 2D box disagrees with the detection's projection (IoU < 0.9)
-_GATES = [("", []), ("border", ["--refine-border", "2"]),
-          ("gated", ["--refine-border", "2", "--refine-iou2d-max", "0.9"])]
-# the defaults of every stage a user sets per detector, chosen together (issue 13): what the folds choose
-FAMILIES["refine-gates"] = _GATES + [("agree0.85", ["--refine-iou2d-max", "0.85"]),
-                                     ("agree0.9", ["--refine-iou2d-max", "0.9"]),
-                                     ("min0.5", ["--refine-border", "2", "--refine-iou2d-max", "0.9",
+_GATES = [("paper", ["--refine-paper"]), ("border", ["--refine-paper", "--refine-border", "2"]),
+          ("gated", ["--refine-paper", "--refine-border", "2", "--refine-iou2d-max", "0.9"])]
+# the other stages as they were before issue 13 (the first joint pass holds them there)
+_HELD = ["--gate-iou", "0.1", "--maxeval", "50", "--match-norm", "class"]
+FAMILIES["refine-gates"] = _GATES + [("agree0.85", ["--refine-paper", "--refine-iou2d-max", "0.85"]),
+                                     ("agree0.9", ["--refine-paper", "--refine-iou2d-max", "0.9"]),
+                                     ("min0.5", ["--refine-paper", "--refine-border", "2", "--refine-iou2d-max", "0.9",
                                                  "--refine-iou2d-min", "0.5"]),
-                                     ("ratio-tol0.1", ["--ratio-tol", "0.1"]), ("no-refine", ["--no-refine"])]
-FAMILIES["joint-pointrcnn"] = _grid(_GATES,
-                                    [("", []), ("kodcar0.95", ["--kod-thr", "Car=0.95"]), ("nokod", ["--no-kod"])],
-                                    [("", []), ("b0.9", ["--score-boost", "0.9"])])
-FAMILIES["joint-pointgnn"] = _grid(_GATES, [("", []), ("nokod", ["--no-kod"])],
-                                   [("", []), ("b0.75", ["--score-fuse", "boost"]),
-                                    ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
-                                    ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])])
+                                     ("ratio-tol0.1", ["--refine-paper", "--ratio-tol", "0.1"]),
+                                     ("no-refine", ["--no-refine"])]
+FAMILIES["joint-pointrcnn"] = [(n, a + _HELD) for n, a in _grid(
+    _GATES, [("kod0.99", ["--kod", "--kod-thr", "Car=0.99", "--kod-thr", "Pedestrian=0.95"]),
+             ("kodcar0.95", ["--kod", "--kod-thr", "Car=0.95", "--kod-thr", "Pedestrian=0.95"]),
+             ("nokod", ["--no-kod"])],
+    [("b0.75", ["--score-fuse", "boost", "--score-boost", "0.75"]),
+     ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"])])]
+FAMILIES["joint-pointgnn"] = [(n, a + _HELD + ["--bound-xy", "1", "--bound-yaw", "0.3", "--bound-size", "0.25"])
+                              for n, a in _grid(
+    _GATES, [("kod0.3", ["--kod", "--kod-thr", "Car=0.3"]), ("nokod", ["--no-kod"])],
+    [("nor", ["--score-fuse", "noisy-or"]), ("b0.75", ["--score-fuse", "boost", "--score-boost", "0.75"]),
+     ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
+     ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])])]
 FAMILIES["w-ratio"] = [("default", []), ("w-ratio-0", ["--w-ratio", "0"]), ("w-ratio-0.6", ["--w-ratio", "0.6"]),
                        ("w-ratio-2.4", ["--w-ratio", "2.4"]), ("ratio-tol-0.1", ["--ratio-tol", "0.1"])]
 FAMILIES["bounds"] = [("default", []),
                       ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"]),
                       ("size-0.1", ["--bound-size", "0.1"]), ("xy-0.5", ["--bound-xy", "0.5"]),
                       ("wide", ["--bound-xy", "2", "--bound-yaw", "0.6", "--bound-size", "0.4"])]
-# the second joint pass (over the defaults the first chose): match gate, refine's trust region, prior, budget
-FAMILIES["joint-refine"] = _grid([("", []), ("g0.3", ["--gate-iou", "0.3"])],
-                                 [("", []), ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15",
-                                                       "--bound-size", "0.1"])],
-                                 [("", []), ("wr0.6", ["--w-ratio", "0.6"])],
-                                 [("", []), ("me20", ["--maxeval", "20"])])
+# the second joint pass, over the first pass's choices (good-kitti's defaults for the refine gates, keep-or-delete
+# and the score): the match gate, refine's trust region, the shape prior's weight, the evaluations per box
+FAMILIES["joint-refine"] = _grid([("g0.1", ["--gate-iou", "0.1"]), ("g0.3", ["--gate-iou", "0.3"])],
+                                 [("bounds", ["--bound-xy", "1", "--bound-yaw", "0.3", "--bound-size", "0.25"]),
+                                  ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"])],
+                                 [("wr1.2", ["--w-ratio", "1.2"]), ("wr0.6", ["--w-ratio", "0.6"])],
+                                 [("me50", ["--maxeval", "50"]), ("me20", ["--maxeval", "20"])])
 OBJECTIVE_CLASS = {"car": "Car", "ped": "Pedestrian", "cyc": "Cyclist"}
 CLASSES = ("Car", "Pedestrian", "Cyclist")
 KINDS = ("3d", "bev")
@@ -145,10 +161,23 @@ def objective(res, seqs, classes):
     return total
 
 
-def choose(cands, seqs, score):
+def stable_over(c, ref, train, score):
+    """True when c scores above ref on every subset of train that leaves one more sequence out: a gain that
+    one sequence carries disappears when that sequence is dropped."""
+    return all(score(c, [u for u in train if u != t]) > score(ref, [u for u in train if u != t]) for t in train)
+
+
+def choose(cands, seqs, score, stable=False):
     """Leave-one-sequence-out: for each held-out sequence, the candidate of cands with the highest
-    score(candidate, training sequences) (the first on a tie)."""
-    return {s: max(cands, key=lambda c: score(c, [t for t in seqs if t != s])) for s in seqs}
+    score(candidate, training sequences) (the first on a tie). With stable, cands[0] is the reference and
+    another candidate competes only where stable_over(candidate, cands[0], training sequences) holds."""
+    out = {}
+    for s in seqs:
+        train = [t for t in seqs if t != s]
+        pool = cands if not stable else [cands[0]] + [c for c in cands[1:]
+                                                      if stable_over(c, cands[0], train, score)]
+        out[s] = max(pool, key=lambda c: score(c, train))
+    return out
 
 
 def seq_stats(base, r, seqs, classes):
@@ -203,6 +232,10 @@ def main(argv=None):
                         "pointrcnn, car otherwise)")
     p.add_argument("--select", choices=("per-seq", "pooled"), default="per-seq",
                    help="the objective a fold's candidate is chosen by (see above)")
+    p.add_argument("--no-stable", dest="stable", action="store_false",
+                   help="choose by the objective alone; by default a candidate other than the family's first (its "
+                        "reference) competes only where it beats the reference on every leave-one-more-out subset "
+                        "of the fold's training sequences (the gain may not rest on one sequence)")
     p.add_argument("--work", default="/tmp/good-crossval")
     p.add_argument("--md", help="also write the Markdown to this file")
     p.add_argument("--json", help="write the numbers to this file")
@@ -248,7 +281,7 @@ def main(argv=None):
             r = ke.evaluate(a.root, res[name][0], seqs=train, classes=obj_classes)
             return sum(ap(r, c) or 0.0 for c in obj_classes)
 
-        for s, best in choose([n for n, _ in cands], seqs, score).items():  # fold: s held out
+        for s, best in choose([n for n, _ in cands], seqs, score, stable=a.stable).items():  # s held out
             chosen[s] = best
             picks[s] = res[best][0]
         cv_dir = assemble(os.path.join(a.work, det, f"cv-{fam}-{a.select}"), picks, seqs)

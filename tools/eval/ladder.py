@@ -166,7 +166,7 @@ def cv_args(rungs, names):
     return out
 
 
-def cv_select(rungs, seqs, score):
+def cv_select(rungs, seqs, score, stable=False):
     """The folds' choices, rung after rung: [{held-out seq: (candidate of rung 0, ..., of rung k)}] for k =
     0..len(rungs)-1. In the fold holding out s, rung k's candidates extend that fold's choices of the rungs
     before it and the best score(names, training sequences) wins (crossval.choose: the first on a tie)."""
@@ -176,7 +176,7 @@ def cv_select(rungs, seqs, score):
         for s in seqs:
             groups[paths[s]].append(s)
         for prefix, folds in groups.items():
-            picks = cv.choose([prefix + (n,) for n, _ in fam], seqs, score)
+            picks = cv.choose([prefix + (n,) for n, _ in fam], seqs, score, stable=stable)
             for s in folds:
                 paths[s] = picks[s]
         steps.append(dict(paths))
@@ -239,7 +239,8 @@ def run_crossval(args, det, seqs):
         return cache[key]
 
     base = evaluated(["--baseline"], "baseline")[1]
-    steps = cv_select(rungs, seqs, lambda names, train: cv.objective(evaluated(cv_args(rungs, names))[1], train, obj))
+    steps = cv_select(rungs, seqs, lambda names, train: cv.objective(evaluated(cv_args(rungs, names))[1], train, obj),
+                      stable=args.stable)
     rows = []  # (rung, in-sample names, in-sample res, held-out res, paths)
     for k, (rung, _, _, fam) in enumerate(rungs):
         if not shown[k]:
@@ -335,6 +336,9 @@ def main():
     ap_.add_argument("--per-seq", action="store_true")
     ap_.add_argument("--crossval", action="store_true", help="the cross-validated ladder (see above)")
     ap_.add_argument("--json", help="with --crossval: write the numbers to this file")
+    ap_.add_argument("--no-stable", dest="stable", action="store_false",
+                     help="with --crossval: choose by the objective alone (default: crossval.py's stability rule, "
+                          "each rung's first candidate the reference: the stage off, or the paper's version)")
     args = ap_.parse_args()
     seqs = seqs_of(args.root)
     lines = []
