@@ -22,11 +22,9 @@ void good_fuser_config_default(good_fuser_config_t *cfg)
     good_match_config_default(&cfg->match);
     good_refine_config_default(&cfg->refine);
     /* Chosen by the leave-one-sequence-out folds with PointRCNN + RRC (crossval.py --family joint-refine,
-     * 10 of 11 folds; docs/EVALUATION.md): the match gate at IoU 0.3 (the stage's default is 0.1) and 20
-     * objective evaluations per box (the stage's 50; refine 2.5 times cheaper, Car +0.02, Pedestrian
-     * pooled -1.2 in-sample with the per-sequence means up). */
+     * 10 of 11 folds, stability rule; docs/EVALUATION.md): the match gate at IoU 0.3 (the stage's default
+     * is 0.1). Refine's 50 evaluations stay: 20 won by the per-sequence mean alone, on one sequence. */
     cfg->match.gate_iou = 0.3f;
-    cfg->refine.maxeval = 20;
     /* refine keeps the paper's ground weight (2.0) against the ground grid;
      * against the flat plane (frames without points) the same term cost 3D
      * AP on the KITTI dev sequences (Car moderate 87.29 -> 80.71, docs/stages/refine.md, and 88.5 ->

@@ -54,13 +54,11 @@ void fuse_cli_init(fuse_cli_t *o, int argc, char **argv)
             o->cfg.refine_gate_iou2d_max = 0.9f;
             o->cfg.refine_gate_border_px = 2.0f;
             /* the second joint pass (--family joint-refine, all 11 folds): a trust region for a precise
-             * detector (half the position and yaw bounds, sizes within 10 %), the match gate at 0.3, and
-             * refine's 50 evaluations (20 lost per sequence) */
-            o->cfg.match.gate_iou = 0.3f;
+             * detector (half the position and yaw bounds, sizes within 10 %); the match gate at 0.3 is
+             * the library's default */
             o->cfg.refine.bound_xy_m = 0.5f;
             o->cfg.refine.bound_yaw_rad = 0.15f;
             o->cfg.refine.bound_size_rel = 0.1f;
-            o->cfg.refine.maxeval = 50;
         }
     }
 }

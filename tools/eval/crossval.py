@@ -112,6 +112,11 @@ FAMILIES["joint-refine"] = _grid([("g0.1", ["--gate-iou", "0.1"]), ("g0.3", ["--
                                   ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"])],
                                  [("wr1.2", ["--w-ratio", "1.2"]), ("wr0.6", ["--w-ratio", "0.6"])],
                                  [("me50", ["--maxeval", "50"]), ("me20", ["--maxeval", "20"])])
+# the tracker's rules for the detection output, against no tracker as the reference (use --objective car,ped,cyc)
+FAMILIES["track-rules"] = [("no-track", ["--no-track"]), ("default", []),
+                           ("cyc-tentative1", ["--track-class", "Cyclist.tentative=1"]),
+                           ("cyc-age2", ["--track-class", "Cyclist.max_age=2"]),
+                           ("car-age4", ["--track-class", "Car.max_age=4"])]
 OBJECTIVE_CLASS = {"car": "Car", "ped": "Pedestrian", "cyc": "Cyclist"}
 CLASSES = ("Car", "Pedestrian", "Cyclist")
 KINDS = ("3d", "bev")

@@ -41,26 +41,28 @@ import crossval as cv  # noqa: E402
 import kitti_eval as ke  # noqa: E402
 
 # name -> (description, good-kitti arguments)
+# The rungs spell out what a stage's per-detector defaults would otherwise decide (keep-or-delete, the refine
+# gates), so that a rung means the same for both detectors and whatever the defaults are.
+_PAPER = ["--kod", "--refine-paper", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]
 RUNGS = {
     "baseline": ("3D detections passed through (every stage off)", ["--baseline"]),
     "kod": ("+ keep-or-delete after the paper's mutual matching (no gate), refine off",
-            ["--no-refine", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]),
+            ["--kod", "--no-refine", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]),
     "refine-paper": ("+ refine with the paper's weights against the flat ground plane (w_ground 2, no grid)",
-                     ["--w-ground", "2", "--no-ground", "--refine-on-plane", "--score-fuse", "lidar", "--gate-iou",
-                      "0", "--no-add"]),
-    "refine": ("+ refine, ground term (w 2) against the ground grid where the frame has LiDAR (0001 frames "
-               "0-30), none elsewhere", ["--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]),
-    "one-sided": ("as refine, one-sided matching",
-                  ["--matching", "one-sided", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]),
+                     ["--w-ground", "2", "--no-ground", "--refine-on-plane"] + _PAPER),
+    "refine": ("+ the paper's refine, ground term (w 2) against the ground grid where the frame has LiDAR (0001 "
+               "frames 0-30), none elsewhere", list(_PAPER)),
+    "refine-gated": ("+ the border gate of refine: not where the 2D box touches the image border (2 px)",
+                     [x for x in _PAPER if x != "--refine-paper"] + ["--refine-border", "2"]),
+    "one-sided": ("as refine, one-sided matching", ["--matching", "one-sided"] + _PAPER),
     "gate": ("+ physical gate: 2D IoU of the projected box >= 0.1 (before the normalisation)",
-             ["--score-fuse", "lidar", "--no-add"]),
+             ["--kod", "--refine-paper", "--score-fuse", "lidar", "--gate-iou", "0.1", "--no-add"]),
     "no-add": ("the defaults without the add stage", ["--no-add"]),
     "no-track": ("the defaults without the tracker (--no-track)", ["--no-track"]),
     "track-kalman-box": ("the defaults, the tracker emitting its Kalman-filtered boxes (--track-box filtered)",
                          ["--track-box", "filtered"]),
-    "default": ("the defaults of good-kitti: PointRCNN: + score s3 + 0.75 (1 - s3) s2; Point-GNN: noisy-OR, "
-                "delete below 0.3", []),
-    "boost": ("score s3 + 0.75 (1 - s3) s2 (PointRCNN's default)", ["--score-fuse", "boost"]),
+    "default": ("the defaults of good-kitti (chosen by leave-one-sequence-out folds, docs/EVALUATION.md)", []),
+    "boost": ("score s3 + 0.75 (1 - s3) s2", ["--score-fuse", "boost", "--score-boost", "0.75"]),
     "noisy-or": ("as default, noisy-OR score 1 - (1 - s3)(1 - s2)", ["--score-fuse", "noisy-or"]),
 }
 CLASSES = ["Car", "Pedestrian", "Cyclist"]
