@@ -50,7 +50,7 @@ void good_track_config_default(good_track_config_t *cfg)
     cfg->cls[GOOD_CLASS_PEDESTRIAN].gate_m = 5.0f;
     cfg->cls[GOOD_CLASS_CYCLIST].metric = GOOD_TRACK_DIST_3D;
     cfg->cls[GOOD_CLASS_CYCLIST].threshold = -6.0f;
-    cfg->cls[GOOD_CLASS_CYCLIST].max_age = 4;
+    cfg->cls[GOOD_CLASS_CYCLIST].max_age = 2; /* leave-one-sequence-out folds, all 11 (crossval.py --family track-rules): Cyclist 3D mod +0.95 -> +1.84 over no tracker; 4 before */
     cfg->cls[GOOD_CLASS_CYCLIST].gate_m = 6.0f;
     cfg->max_tracks = GOOD_MAX_TRACKS;
     cfg->coast_decay = 0.5f;
