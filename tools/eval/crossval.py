@@ -112,6 +112,22 @@ FAMILIES["joint-refine"] = _grid([("g0.1", ["--gate-iou", "0.1"]), ("g0.3", ["--
                                   ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"])],
                                  [("wr1.2", ["--w-ratio", "1.2"]), ("wr0.6", ["--w-ratio", "0.6"])],
                                  [("me50", ["--maxeval", "50"]), ("me20", ["--maxeval", "20"])])
+# everything the two joint passes chose, in one family (one level of folds: no choice sees its held-out sequence)
+_TRUST = [("bounds", ["--bound-xy", "1", "--bound-yaw", "0.3", "--bound-size", "0.25"]),
+          ("tight", ["--bound-xy", "0.5", "--bound-yaw", "0.15", "--bound-size", "0.1"])]
+_MGATE = [("g0.1", ["--gate-iou", "0.1"]), ("g0.3", ["--gate-iou", "0.3"])]
+_KEEP = ["--maxeval", "50", "--match-norm", "class", "--w-ratio", "1.2"]
+FAMILIES["joint-all-pointrcnn"] = [(n, a + _KEEP) for n, a in _grid(
+    _GATES, [("kod0.99", ["--kod", "--kod-thr", "Car=0.99", "--kod-thr", "Pedestrian=0.95"]),
+             ("kodcar0.95", ["--kod", "--kod-thr", "Car=0.95", "--kod-thr", "Pedestrian=0.95"]),
+             ("nokod", ["--no-kod"])],
+    [("b0.75", ["--score-fuse", "boost", "--score-boost", "0.75"]),
+     ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"])], _MGATE, _TRUST)]
+FAMILIES["joint-all-pointgnn"] = [(n, a + _KEEP) for n, a in _grid(
+    _GATES, [("kod0.3", ["--kod", "--kod-thr", "Car=0.3"]), ("nokod", ["--no-kod"])],
+    [("nor", ["--score-fuse", "noisy-or"]), ("b0.75", ["--score-fuse", "boost", "--score-boost", "0.75"]),
+     ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
+     ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])], _MGATE, _TRUST)]
 # the tracker's rules for the detection output, against no tracker as the reference (use --objective car,ped,cyc)
 FAMILIES["track-rules"] = [("no-track", ["--no-track"]), ("default", []),
                            ("cyc-tentative1", ["--track-class", "Cyclist.tentative=1"]),
