@@ -51,6 +51,7 @@ void fuse_cli_init(fuse_cli_t *o, int argc, char **argv)
             o->cfg.score_fuse = GOOD_FUSE_BOOST;
             o->cfg.score_boost = 0.95f;
             o->cfg.enable_kod = false;
+            o->cfg.kod_threshold[GOOD_CLASS_CAR] = 0.3f; /* with --kod: the threshold measured for it */
             o->cfg.refine_gate_iou2d_max = 0.9f;
             o->cfg.refine_gate_border_px = 2.0f;
             /* the second joint pass (--family joint-refine, all 11 folds): a trust region for a precise

@@ -42,12 +42,13 @@ import kitti_eval as ke  # noqa: E402
 
 # name -> (description, good-kitti arguments)
 # The rungs spell out what a stage's per-detector defaults would otherwise decide (keep-or-delete, the refine
-# gates), so that a rung means the same for both detectors and whatever the defaults are.
-_PAPER = ["--kod", "--refine-paper", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]
+# gates), so that a rung means the same for both detectors and whatever the defaults are; the rungs before
+# add and the tracker turn those off.
+_PAPER = ["--kod", "--refine-paper", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add", "--no-track"]
 RUNGS = {
     "baseline": ("3D detections passed through (every stage off)", ["--baseline"]),
     "kod": ("+ keep-or-delete after the paper's mutual matching (no gate), refine off",
-            ["--kod", "--no-refine", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add"]),
+            ["--kod", "--no-refine", "--score-fuse", "lidar", "--gate-iou", "0", "--no-add", "--no-track"]),
     "refine-paper": ("+ refine with the paper's weights against the flat ground plane (w_ground 2, no grid)",
                      ["--w-ground", "2", "--no-ground", "--refine-on-plane"] + _PAPER),
     "refine": ("+ the paper's refine, ground term (w 2) against the ground grid where the frame has LiDAR (0001 "
@@ -56,7 +57,7 @@ RUNGS = {
                      [x for x in _PAPER if x != "--refine-paper"] + ["--refine-border", "2"]),
     "one-sided": ("as refine, one-sided matching", ["--matching", "one-sided"] + _PAPER),
     "gate": ("+ physical gate: 2D IoU of the projected box >= 0.1 (before the normalisation)",
-             ["--kod", "--refine-paper", "--score-fuse", "lidar", "--gate-iou", "0.1", "--no-add"]),
+             ["--kod", "--refine-paper", "--score-fuse", "lidar", "--gate-iou", "0.1", "--no-add", "--no-track"]),
     "no-add": ("the defaults without the add stage", ["--no-add"]),
     "no-track": ("the defaults without the tracker (--no-track)", ["--no-track"]),
     "track-kalman-box": ("the defaults, the tracker emitting its Kalman-filtered boxes (--track-box filtered)",
@@ -259,7 +260,10 @@ def run_crossval(args, det, seqs):
     lines = [f"### {det} + rrc: cross-validated ladder, leave-one-sequence-out ({len(seqs)} folds)\n",
              f"Objective, per fold and rung: the mean per-sequence moderate 3D AP R40 of {' + '.join(obj)} on the "
              f"{len(seqs) - 1} training sequences (crossval.py). Each rung extends the fold's own choices of the rungs "
-             "above it. `in-sample`: the setting most folds chose, on all sequences; `held-out`: each sequence "
+             "above it" + (", and a candidate other than the rung's first (the stage off, or the paper's version) "
+                           "competes only where it beats that one on every leave-one-more-out subset of the training "
+                           "sequences (the stability rule)" if args.stable else "") +
+             ". `in-sample`: the setting most folds chose, on all sequences; `held-out`: each sequence "
              "fused with its own fold's choice, pooled. Differences against the baseline.\n"]
     hdr = ["rung", "figure"] + [f"{c} 3D mod" for c in classes] + [f"{c} BEV mod" for c in classes] + \
           ["cd-mAP", "mean per-seq Car gain", "worst seq (Car 3D mod)", "seqs below baseline (Car / any)",
