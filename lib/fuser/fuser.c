@@ -181,6 +181,14 @@ static bool same_plane(const float a[3], const float b[3])
     return same;
 }
 
+/* The refine gates' ranges (good_fuser.h). */
+static bool refine_gates_ok(const good_fuser_config_t *cfg)
+{
+    const bool lo = (cfg->refine_gate_iou2d_min >= 0.0f) && (cfg->refine_gate_iou2d_min <= 1.0f);
+    const bool hi = (cfg->refine_gate_iou2d_max > 0.0f) && (cfg->refine_gate_iou2d_max <= 1.0f);
+    return lo && hi && (isfinite(cfg->refine_gate_border_px) != 0);
+}
+
 good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, const good_calib_t *calib)
 {
     good_status_t st;
@@ -198,9 +206,7 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
         !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
         !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2]) || !(cfg->kod_min_height_px >= 0.0f) ||
         !isfinite(cfg->kod_min_height_px) || !(cfg->kod_max_occlusion >= 0.0f && cfg->kod_max_occlusion <= 1.0f) ||
-        cfg->max_points == 0u || !(cfg->refine_gate_iou2d_min >= 0.0f && cfg->refine_gate_iou2d_min <= 1.0f) ||
-        !(cfg->refine_gate_iou2d_max > 0.0f && cfg->refine_gate_iou2d_max <= 1.0f) ||
-        !isfinite(cfg->refine_gate_border_px)) {
+        cfg->max_points == 0u || !refine_gates_ok(cfg)) {
         return GOOD_ERR_INVAL;
     }
     if (!same_plane(cfg->ground_plane, cfg->ground.plane)) {

@@ -29,17 +29,18 @@ static bool refine_gated(const good_fuser_t *f, const good_box3d_t *b3, const go
     bool gated = false;
     if (cfg->refine_gate_border_px >= 0.0f) {
         const float m = cfg->refine_gate_border_px;
-        gated = b2->u_min <= m || b2->v_min <= m || b2->u_max >= cam->width_px - m || b2->v_max >= cam->height_px - m;
+        gated = (b2->u_min <= m) || (b2->v_min <= m) || (b2->u_max >= (cam->width_px - m)) ||
+                (b2->v_max >= (cam->height_px - m));
     }
-    if (!gated && (cfg->refine_gate_iou2d_min > 0.0f || cfg->refine_gate_iou2d_max < 1.0f)) {
+    if (!gated && ((cfg->refine_gate_iou2d_min > 0.0f) || (cfg->refine_gate_iou2d_max < 1.0f))) {
         good_box2d_t r;
         uint32_t fl = 0;
         float iou = 0.0f;
-        if (good_project_box3d(f->M[cam_i], cfg->w_near_m, b3, cam->width_px, cam->height_px, &r, &fl) == GOOD_OK &&
-            (fl & GOOD_PROJ_IN_IMAGE)) {
+        if ((good_project_box3d(f->M[cam_i], cfg->w_near_m, b3, cam->width_px, cam->height_px, &r, &fl) == GOOD_OK) &&
+            ((fl & GOOD_PROJ_IN_IMAGE) != 0u)) {
             (void)good_iou_2d(&r, b2, &iou);
         }
-        gated = iou < cfg->refine_gate_iou2d_min || iou >= cfg->refine_gate_iou2d_max;
+        gated = (iou < cfg->refine_gate_iou2d_min) || (iou >= cfg->refine_gate_iou2d_max);
     }
     return gated;
 }
@@ -77,7 +78,7 @@ size_t good_fuser_refine(good_fuser_t *f, size_t n3, const good_ground_state_t *
             o->refine_status = 3; /* the 2D box would not correct it: the detection passes */
             s->n_refined++;
             s->n_refine_gated++;
-        } else if (cfg->enable_refine && n_run >= cfg->max_refine) {
+        } else if (cfg->enable_refine && (n_run >= cfg->max_refine)) {
             s->n_refine_skipped++; /* over the per-frame budget: the detection passes */
         } else if (cfg->enable_refine) {
             const good_camera_t *cam = &f->calib.cam[o->camera];
