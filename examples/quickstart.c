@@ -3,7 +3,7 @@
 
 #include "good/good.h"
 
-static good_fuser_t fuser; /* the whole state (74 KB): static storage, no heap */
+static good_fuser_t fuser; /* the whole state (75 KB): static storage, no heap */
 
 int main(void)
 {

@@ -171,6 +171,7 @@ typedef struct good_fuser {
     good_match_cand_t cand[GOOD_MAX_BOXES_3D];
     good_match_pair_t pairs[GOOD_MAX_BOXES_3D];
     good_box2d_t best_box2d[GOOD_MAX_BOXES_3D]; /**< per 3D box: its best 2D box over the cameras */
+    float best_iou2d[GOOD_MAX_BOXES_3D]; /**< IoU of that 2D box with the box's projected rectangle (the refine gate) */
     float best_conf[GOOD_MAX_BOXES_3D];
     int8_t best_cam[GOOD_MAX_BOXES_3D];
     int16_t best_idx2d[GOOD_MAX_BOXES_3D];   /**< its input index */

@@ -72,6 +72,8 @@ void good_fuser_match(good_fuser_t *f, const good_frame_t *in, size_t n3, good_f
                 f->best_idx2d[i3] = f->b2_idx[c][f->pairs[p].box2d];
                 f->best_pos2d[i3] = (int16_t)f->pairs[p].box2d;
                 f->best_box2d[i3] = f->b2[c][f->pairs[p].box2d];
+                f->best_iou2d[i3] = 0.0f; /* the rectangle the match stage already projected */
+                (void)good_iou_2d(&f->cand[f->pairs[p].cand].rect, &f->best_box2d[i3], &f->best_iou2d[i3]);
             }
         }
     }

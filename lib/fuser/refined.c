@@ -21,28 +21,18 @@ static float fuse_score(const good_fuser_config_t *cfg, float s3, float s2)
 }
 
 /* The refine gates (docs/stages/refine.md): the 2D box must disagree with the detection's projected
- * rectangle (IoU in [refine_gate_iou2d_min, refine_gate_iou2d_max)) and stay off the image border. */
-static bool refine_gated(const good_fuser_t *f, const good_box3d_t *b3, const good_box2d_t *b2, int cam_i)
+ * rectangle (IoU in [refine_gate_iou2d_min, refine_gate_iou2d_max), the IoU the matching left in
+ * best_iou2d) and stay off the image border. */
+static bool refine_gated(const good_fuser_t *f, size_t i)
 {
     const good_fuser_config_t *cfg = f->cfg;
-    const good_camera_t *cam = &f->calib.cam[cam_i];
-    bool gated = false;
-    if (cfg->refine_gate_border_px >= 0.0f) {
-        const float m = cfg->refine_gate_border_px;
-        gated = (b2->u_min <= m) || (b2->v_min <= m) || (b2->u_max >= (cam->width_px - m)) ||
-                (b2->v_max >= (cam->height_px - m));
-    }
-    if (!gated && ((cfg->refine_gate_iou2d_min > 0.0f) || (cfg->refine_gate_iou2d_max < 1.0f))) {
-        good_box2d_t r;
-        uint32_t fl = 0;
-        float iou = 0.0f;
-        if ((good_project_box3d(f->M[cam_i], cfg->w_near_m, b3, cam->width_px, cam->height_px, &r, &fl) == GOOD_OK) &&
-            ((fl & GOOD_PROJ_IN_IMAGE) != 0u)) {
-            (void)good_iou_2d(&r, b2, &iou);
-        }
-        gated = (iou < cfg->refine_gate_iou2d_min) || (iou >= cfg->refine_gate_iou2d_max);
-    }
-    return gated;
+    const good_camera_t *cam = &f->calib.cam[f->best_cam[i]];
+    const good_box2d_t *b2 = &f->best_box2d[i];
+    const float m = cfg->refine_gate_border_px;
+    const bool border = (m >= 0.0f) && ((b2->u_min <= m) || (b2->v_min <= m) || (b2->u_max >= (cam->width_px - m)) ||
+                                        (b2->v_max >= (cam->height_px - m)));
+    const bool agrees = (cfg->refine_gate_iou2d_max < 1.0f) && (f->best_iou2d[i] >= cfg->refine_gate_iou2d_max);
+    return border || agrees || (f->best_iou2d[i] < cfg->refine_gate_iou2d_min); /* max 1: that gate off */
 }
 
 size_t good_fuser_refine(good_fuser_t *f, size_t n3, const good_ground_state_t *ground, good_object_t *out,
@@ -74,7 +64,7 @@ size_t good_fuser_refine(good_fuser_t *f, size_t n3, const good_ground_state_t *
         o->idx_3d = f->b3_idx[i];
         o->idx_2d = f->best_idx2d[i];
         o->box.score = fuse_score(cfg, o->score_3d, o->score_2d);
-        if (cfg->enable_refine && refine_gated(f, &f->b3[i], &f->best_box2d[i], o->camera)) {
+        if (cfg->enable_refine && refine_gated(f, i)) {
             o->refine_status = 3; /* the 2D box would not correct it: the detection passes */
             s->n_refined++;
             s->n_refine_gated++;
