@@ -156,6 +156,16 @@ static void test_fuser_match_refine_keep_delete(void **state)
     assert_int_equal(s.drop_2d_camera, 1);
 }
 
+/* One frame through a fuser freshly made with cfg (on the shared workspace), its counters checked. */
+static void step_with(good_fuser_t *f, const good_fuser_config_t *cfg, const good_frame_t *fr, good_object_t *out,
+                      size_t cap, size_t *n, good_fuser_stats_t *s)
+{
+    assert_int_equal(good_fuser_init(f, cfg, &g_calib), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(good_fuser_step(f, fr, out, cap, n, s), GOOD_OK);
+    check_identity(s);
+}
+
 /* The refine gates: a 2D box that agrees with the detection's projection (IoU >= refine_gate_iou2d_max) or
  * touches the image border passes the detection as it came (refine_status 3, counted in n_refine_gated, a
  * part of n_refined); the gates off (the paper's default), the same box is refined. */
@@ -190,10 +200,7 @@ static void test_fuser_refine_gates(void **state)
     assert_int_equal(s.n_refine_gated, 1);
     /* the gates off (the paper): both refined and moved */
     cfg.refine_gate_border_px = -1.0f;
-    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
-    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
-    assert_int_equal(good_fuser_step(&f, &fr, out, 4, &n, &s), GOOD_OK);
-    check_identity(&s);
+    step_with(&f, &cfg, &fr, out, 4, &n, &s);
     assert_int_equal(s.n_refined, 2);
     assert_int_equal(s.n_refine_gated, 0);
     for (k = 0; k < n; k++) {
@@ -204,10 +211,7 @@ static void test_fuser_refine_gates(void **state)
     /* both gates on: both pass unchanged, one for each gate */
     cfg.refine_gate_iou2d_max = 0.9f;
     cfg.refine_gate_border_px = 2.0f;
-    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
-    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
-    assert_int_equal(good_fuser_step(&f, &fr, out, 4, &n, &s), GOOD_OK);
-    check_identity(&s);
+    step_with(&f, &cfg, &fr, out, 4, &n, &s);
     assert_int_equal(n, 2);
     assert_int_equal(s.n_refined, 2);
     assert_int_equal(s.n_refine_gated, 2);
@@ -222,10 +226,7 @@ static void test_fuser_refine_gates(void **state)
     }
     /* the border gate alone: the agreeing box is refined again, the truncated one is not */
     cfg.refine_gate_iou2d_max = 1.0f;
-    assert_int_equal(good_fuser_init(&f, &cfg, &g_calib), GOOD_OK);
-    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
-    assert_int_equal(good_fuser_step(&f, &fr, out, 4, &n, &s), GOOD_OK);
-    check_identity(&s);
+    step_with(&f, &cfg, &fr, out, 4, &n, &s);
     assert_int_equal(s.n_refine_gated, 1);
     for (k = 0; k < n; k++) {
         assert_int_equal(out[k].refine_status, out[k].idx_3d == 1 ? 3 : 1);
