@@ -143,24 +143,37 @@ def seqs_of(root):
     return [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
 
 
-def run_candidate(a, det, name, extra, seqs):
-    """good-kitti over every sequence (skipped where the results exist for the same arguments)."""
+def run_candidate(a, det, name, extra, seqs, objects=False):
+    """good-kitti over every sequence (skipped where the results exist for the same arguments); with objects,
+    also its --objects file SEQ.obj (provenance per result line)."""
     d = os.path.join(a.work, det, name)
     os.makedirs(d, exist_ok=True)
     stamp = os.path.join(d, "args.json")
     want = {"args": extra, "exe_mtime": os.path.getmtime(a.good_kitti)}
+    if objects:
+        want["objects"] = True
     if os.path.exists(stamp) and json.load(open(stamp)) == want and \
             all(os.path.exists(os.path.join(d, s + ".txt")) for s in seqs):
         return d
     t0 = time.time()
     for s in seqs:
+        obj = ["--objects", os.path.join(d, s + ".obj")] if objects else []
         subprocess.run([a.good_kitti, "--root", a.root, "--seq", s, "--det3d", det, "--det2d", "rrc", "--quiet",
-                        "--out", os.path.join(d, s + ".txt"), "--stats", os.path.join(d, s + ".stats")] + extra,
+                        "--out", os.path.join(d, s + ".txt"), "--stats", os.path.join(d, s + ".stats")] + obj + extra,
                        check=True)
     json.dump(want, open(stamp, "w"))
     print(f"[crossval] {det} {name}: fused {len(seqs)} sequences in {time.time() - t0:.1f} s", file=sys.stderr,
           flush=True)
     return d
+
+
+def write_outputs(text, md_path, json_path, numbers):
+    """Print the Markdown; also write it to md_path and the numbers to json_path where given."""
+    print(text)
+    if md_path:
+        open(md_path, "w").write(text + "\n")
+    if json_path:
+        json.dump(numbers, open(json_path, "w"), indent=1)
 
 
 def ap(res, cls, kind="3d", diff="moderate", seq=None):
@@ -351,12 +364,7 @@ def main(argv=None):
                                                            for df in DIFFS) + " |")
         lines.append("")
         out_json["families"][fam] = fam_json
-    text = "\n".join(lines)
-    print(text)
-    if a.md:
-        open(a.md, "w").write(text + "\n")
-    if a.json:
-        json.dump(out_json, open(a.json, "w"), indent=1)
+    write_outputs("\n".join(lines), a.md, a.json, out_json)
     return 0
 
 

@@ -354,12 +354,7 @@ def main():
         for det in args.det3d.split(","):
             det_lines, out_json[det] = run_crossval(args, det, seqs)
             lines += det_lines
-        text = "\n".join(lines)
-        print(text)
-        if args.out:
-            open(args.out, "w").write(text + "\n")
-        if args.json:
-            json.dump(out_json, open(args.json, "w"), indent=1)
+        cv.write_outputs("\n".join(lines), args.out, args.json, out_json)
         return 0
     args.rungs = args.rungs or ",".join(RUNGS)
     args.work = args.work or "/tmp/good-ladder"

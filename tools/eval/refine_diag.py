@@ -28,21 +28,16 @@ import json
 import os
 import shlex
 import struct
-import subprocess
 import sys
-import time
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import crossval as cv  # noqa: E402
 import kitti_eval as ke  # noqa: E402
 
 MU_LW = {"car": 2.40, "pedestrian": 1.18, "cyclist": 2.51}  # good_refine_config_default()
-
-
-def seqs_of(root):
-    return [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
 
 
 def png_size(path, default=(1242, 375)):
@@ -52,24 +47,6 @@ def png_size(path, default=(1242, 375)):
         return struct.unpack(">II", head[16:24])
     except (OSError, struct.error):
         return default
-
-
-def run(a, name, extra, seqs):
-    d = os.path.join(a.work, a.det3d, name)
-    os.makedirs(d, exist_ok=True)
-    stamp = os.path.join(d, "args.json")
-    want = {"args": extra, "exe_mtime": os.path.getmtime(a.good_kitti)}
-    if os.path.exists(stamp) and json.load(open(stamp)) == want:
-        return d
-    t0 = time.time()
-    for s in seqs:
-        subprocess.run([a.good_kitti, "--root", a.root, "--seq", s, "--det3d", a.det3d, "--det2d", "rrc",
-                        "--quiet", "--out", os.path.join(d, s + ".txt"), "--objects", os.path.join(d, s + ".obj")]
-                       + extra, check=True)
-    json.dump(want, open(stamp, "w"))
-    print(f"[refine_diag] {a.det3d} {name}: {len(seqs)} sequences in {time.time() - t0:.1f} s", file=sys.stderr,
-          flush=True)
-    return d
 
 
 def read_objects(path):
@@ -300,11 +277,12 @@ def main(argv=None):
     p.add_argument("--md")
     p.add_argument("--json")
     a = p.parse_args(argv)
-    seqs = seqs_of(a.root)
+    seqs = cv.seqs_of(a.root)
     extra = shlex.split(a.args)
     tag = "ref" if not extra else "ref_" + "_".join(x.strip("-") for x in extra)
-    d_ref = run(a, tag, ["--no-track"] + extra, seqs)
-    d_raw = run(a, "raw", ["--no-track", "--no-refine"] + [x for x in extra if False], seqs)
+    d_ref = cv.run_candidate(a, a.det3d, tag, ["--no-track"] + extra, seqs, objects=True)
+    # the same run without refine: the same matching and keep-or-delete, so every refined box has its unrefined self
+    d_raw = cv.run_candidate(a, a.det3d, "raw" + tag[3:], ["--no-track"] + extra + ["--no-refine"], seqs, objects=True)
     recs = analyse(a, seqs, d_ref, d_raw)
     md = markdown(a.det3d, recs, a.args)
     eb = extent_bias(a.root, seqs)
