@@ -41,7 +41,7 @@ int main(int argc, char **argv)
     kitti_seq_t ks;
     float *scans[64];
     long n_pts[64];
-    int frames[64], n_scans = 0, passes = 5, i, p;
+    int frames[64], n_scans = 0, n_reduced = 0, passes = 5, i, p;
     size_t cap = 0, ws_bytes;
     void *ws = NULL;
     double t_read = 0.0, t_grid = 0.0, sink = 0.0, pts_total = 0.0;
@@ -70,10 +70,11 @@ int main(int argc, char **argv)
         float *buf = NULL;
         size_t c = 0;
         long n;
-        snprintf(path, sizeof path, "%s/training/velodyne/%s/%06d.bin", root, seq, i);
-        if ((n = kitti_read_scan(path, &buf, &c)) < 0) {
+        const char *kind = kitti_scan_path(root, seq, i, path, sizeof path);
+        if (kind == NULL || (n = kitti_read_scan(path, &buf, &c)) < 0) {
             continue;
         }
+        n_reduced += kind[8] != '\0'; /* "velodyne_reduced" */
         scans[n_scans] = buf;
         n_pts[n_scans] = n;
         frames[n_scans++] = i;
@@ -81,7 +82,7 @@ int main(int argc, char **argv)
     }
     (void)cap;
     if (n_scans == 0) {
-        fprintf(stderr, "good-bench-add: no scans under %s/training/velodyne/%s\n", root, seq);
+        fprintf(stderr, "good-bench-add: no scans under %s/training/velodyne[_reduced]/%s\n", root, seq);
         return 1;
     }
     good_fuser_config_default(&cfg);
@@ -136,8 +137,8 @@ int main(int argc, char **argv)
     {
         const double n = (double)passes * n_scans;
         const double read_ms = t_read / n, grid_ms = t_grid / n;
-        printf("good-bench-add: %s, %d scans (%.0f points on average), %d passes\n", seq, n_scans,
-               pts_total / n_scans, passes);
+        printf("good-bench-add: %s, %d scans (%d velodyne, %d velodyne_reduced; %.0f points on average), %d passes\n",
+               seq, n_scans, n_scans - n_reduced, n_reduced, pts_total / n_scans, passes);
         printf("| what | per scan | x streaming read |\n|---|---:|---:|\n");
         printf("| streaming read of the scan (sum of every float) | %.3f ms | 1.0 |\n", read_ms);
         printf("| ground grid alone (good_ground_step) | %.3f ms | %.1f |\n", grid_ms, grid_ms / read_ms);

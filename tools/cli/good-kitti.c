@@ -123,7 +123,7 @@ int main(int argc, char **argv)
     void *ws;
     size_t ws_bytes, scan_cap = 0;
     float *scan = NULL;
-    int n_scans = 0;
+    int n_scans = 0, n_scans_reduced = 0;
     float M_img_lidar[12];
     int i, n_frames, frame, quiet, img_w, img_h;
     FILE *out;
@@ -248,15 +248,15 @@ int main(int argc, char **argv)
         fr.cam[0].boxes = ks.b2 + ks.off2[frame];
         fr.cam[0].n_boxes = ks.off2[frame + 1] - ks.off2[frame];
         fr.cam[0].present = true;
-        { /* LiDAR where training/velodyne/SEQ/ has this frame's scan */
+        { /* LiDAR where training/velodyne/SEQ/ (else velodyne_reduced/SEQ/) has this frame's scan */
             char path[4096];
-            long np;
-            snprintf(path, sizeof path, "%s/training/velodyne/%s/%06d.bin", root, seq, frame);
-            np = kitti_read_scan(path, &scan, &scan_cap);
+            const char *kind = kitti_scan_path(root, seq, frame, path, sizeof path);
+            const long np = kind != NULL ? kitti_read_scan(path, &scan, &scan_cap) : -1;
             if (np >= 0) {
                 fr.points = scan;
                 fr.n_points = (size_t)np;
                 n_scans++;
+                n_scans_reduced += kind[8] != '\0'; /* "velodyne_reduced" */
             }
         }
         t0 = tool_clock_us(NULL);
@@ -314,8 +314,8 @@ int main(int argc, char **argv)
             return 1;
         }
         if (!quiet || stats_path) {
-            fprintf(sf, "seq %s det3d %s det2d %s malformed_lines %zu scans %d\n", seq, det3d, det2d, ks.n_bad_lines,
-                    n_scans);
+            fprintf(sf, "seq %s det3d %s det2d %s malformed_lines %zu scans %d scans_full %d scans_reduced %d\n", seq,
+                    det3d, det2d, ks.n_bad_lines, n_scans, n_scans - n_scans_reduced, n_scans_reduced);
             print_stats(sf, &tot, n_frames, us_total, us_max);
             can_out_print_stats(&can, sf);
             if (opt.track) {

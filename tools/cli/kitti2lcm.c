@@ -9,7 +9,7 @@
  * Inputs are read as good-kitti reads them (kitti_seq_load). Frame f is
  * sweep f at t = f * 100000 us (10 Hz). Per frame, in receive order (the
  * event timestamps): the scan in 2048-point chunks where
- * training/velodyne/SEQ/NNNNNN.bin exists (from t + 1 ms, 0.5 ms apart: paced for udpm), the
+ * training/velodyne[_reduced]/SEQ/NNNNNN.bin exists (full scan first) (from t + 1 ms, 0.5 ms apart: paced for udpm), the
  * camera-2 detections (t + 40 ms), the 3D detections (t + 60 ms). The
  * calibration goes first and then once a second. --decimate K keeps every
  * K-th point of each scan, --points-every N sends the scans of every N-th frame
@@ -43,9 +43,8 @@ static float *read_scan(const char *root, const char *seq, int frame, int decima
     long bytes;
     size_t n, i, k = 0;
     float *p;
-    snprintf(path, sizeof path, "%s/training/velodyne/%s/%06d.bin", root, seq, frame);
-    f = fopen(path, "rb");
     *n_out = 0;
+    f = kitti_scan_path(root, seq, frame, path, sizeof path) != NULL ? fopen(path, "rb") : NULL;
     if (f == NULL) {
         return NULL;
     }

@@ -443,6 +443,26 @@ long kitti_read_scan(const char *path, float **buf, size_t *cap)
     return (long)n;
 }
 
+const char *kitti_scan_path(const char *root, const char *seq, int frame, char *path, size_t n)
+{
+    static const char *const kinds[2] = {"velodyne", "velodyne_reduced"};
+    int k;
+    for (k = 0; k < 2; k++) {
+        FILE *f;
+        if (seq != NULL) {
+            (void)snprintf(path, n, "%s/training/%s/%s/%06d.bin", root, kinds[k], seq, frame);
+        } else {
+            (void)snprintf(path, n, "%s/training/%s/%06d.bin", root, kinds[k], frame);
+        }
+        f = fopen(path, "rb");
+        if (f != NULL) {
+            fclose(f);
+            return kinds[k];
+        }
+    }
+    return NULL;
+}
+
 void kitti_write_objects_header(FILE *objects)
 {
     fputs("# frame provenance camera idx_3d idx_2d score_3d score_2d match_conf refine_status "

@@ -68,6 +68,12 @@ const char *kitti_class_name(int class_id);
  * unreadable (no message: a sequence may have scans for some frames only). */
 long kitti_read_scan(const char *path, float **buf, size_t *cap);
 
+/* Where one frame's scan is: ROOT/training/velodyne/[SEQ/]NNNNNN.bin (the full 64-beam scan) first, else
+ * ROOT/training/velodyne_reduced/[SEQ/]NNNNNN.bin (the points inside the left image, as SECOND /
+ * OpenPCDet store them). seq NULL: the object layout (no sequence folder). Writes the path and returns
+ * the folder's name ("velodyne" or "velodyne_reduced"), or NULL when neither file exists. */
+const char *kitti_scan_path(const char *root, const char *seq, int frame, char *path, size_t n);
+
 /* The header line of an --objects file (good-kitti, lcm2kitti). */
 void kitti_write_objects_header(FILE *objects);
 

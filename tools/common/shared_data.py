@@ -13,3 +13,15 @@ def missing(path):
         return 1
     print(f"SKIPPED: {path} not found (the real-data tests need ../shared/data beside the clone)")
     return 77
+
+
+def scan_path(training, seq, frame):
+    """(path, kind) of one frame's scan under a KITTI training folder: velodyne/ (the full scan) first, else
+    velodyne_reduced/ (the points inside the left image); seq None for the object layout. (None, None)
+    when neither exists."""
+    for kind in ("velodyne", "velodyne_reduced"):
+        parts = [training, kind] + ([seq] if seq is not None else []) + [f"{int(frame):06d}.bin"]
+        p = os.path.join(*parts)
+        if os.path.exists(p):
+            return p, kind
+    return None, None

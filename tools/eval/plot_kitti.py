@@ -13,12 +13,16 @@ coloured by provenance (refined: blue, kept: orange, added: purple), and the RRC
 """
 import argparse
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import shared_data  # noqa: E402
 
 PROV_COLOUR = {"refined": "#1f77ff", "kept": "#ff8c00", "added": "#9400d3", "tracked": "#00ced1"}
 
@@ -141,8 +145,9 @@ def main():
     ax_img.set_title(f"KITTI tracking {a.seq} frame {a.frame}: ground truth (green), baseline (grey dashed), "
                      f"fused refined (blue) / kept (orange) / added (purple), RRC 2D (magenta)", fontsize=10)
 
-    scan = os.path.join(tr, "velodyne", a.seq, f"{a.frame:06d}.bin")
-    if os.path.exists(scan):
+    scan, kind = shared_data.scan_path(tr, a.seq, a.frame)
+    if scan is not None:
+        print(f"plot_kitti.py: scan {scan} ({kind})")
         pts = np.fromfile(scan, dtype=np.float32).reshape(-1, 4)
         keep = (pts[:, 0] > -5) & (pts[:, 0] < 70) & (np.abs(pts[:, 1]) < 35)
         ax_bev.scatter(pts[keep, 0], pts[keep, 1], s=0.05, c="#606060")

@@ -7,7 +7,7 @@
  *             [the shared stage switches and extensions of good-kitti: tools/common/fuse_cli.c]
  *
  * Loads each sequence once (kitti_seq_load, PointRCNN + RRC; the LiDAR scans of
- * training/velodyne/SEQ/ where they exist, unless --no-scans), then per pass and
+ * training/velodyne/SEQ/ (else velodyne_reduced/SEQ/) where they exist, unless --no-scans), then per pass and
  * per sequence: good_fuser_init + workspace + good_track_init (the tracker starts
  * afresh at each sequence), then good_fuser_step + good_track_step for every frame
  * as good-kitti calls them. Checks, per pass:
@@ -277,8 +277,8 @@ int main(int argc, char **argv)
             char path[4096];
             size_t cap = 0;
             long np;
-            snprintf(path, sizeof path, "%s/training/velodyne/%s/%06d.bin", root, q->name, f);
-            np = kitti_read_scan(path, &q->scan[f], &cap);
+            np = kitti_scan_path(root, q->name, f, path, sizeof path) != NULL ? kitti_read_scan(path, &q->scan[f], &cap)
+                                                                              : -1;
             if (np >= 0) {
                 q->n_pts[f] = (size_t)np;
                 n_scans++;

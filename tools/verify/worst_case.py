@@ -13,7 +13,8 @@
    comparison between frames, not the time on an ARM board), and --callgrind under qemu-user with
    the plugin tools/verify/qemu_insn.c (compiled here with cc): the guest (aarch64) instructions per frame.
 Each part prints its worst frames, with the frames with and without a LiDAR scan apart (KITTI has
-scans for 0001 frames 0-30 only here)."""
+full scans for 0001 frames 0-30 and reduced ones for every frame of 0000
+and single frames of 0007 / 0009 / 0020 here)."""
 import argparse
 import glob
 import os
@@ -41,8 +42,16 @@ def worst_table(out):
     return out[i:].strip()
 
 
+def scan_kind(root, seq, frame):
+    """"full" (velodyne/), "reduced" (velodyne_reduced/, the points inside the image) or "" (no scan)."""
+    for kind, sub in (("full", "velodyne"), ("reduced", "velodyne_reduced")):
+        if os.path.exists(os.path.join(root, "training", sub, seq, f"{frame:06d}.bin")):
+            return kind
+    return ""
+
+
 def has_scan(root, seq, frame):
-    return os.path.exists(os.path.join(root, "training", "velodyne", seq, f"{frame:06d}.bin"))
+    return scan_kind(root, seq, frame) != ""
 
 
 def main():
@@ -103,7 +112,7 @@ def main():
         for title, sel in (("all frames", rows), ("frames without a scan", [r for r in rows if not has_scan(a.root, r[1], r[2])])):
             print(f"{title}:\n\n| rank | sequence | frame | instructions | scan |\n|---:|---|---:|---:|---|")
             for k, (ir, seq, fr) in enumerate(sel[:a.top]):
-                print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {'yes' if has_scan(a.root, seq, fr) else 'no'} |")
+                print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {scan_kind(a.root, seq, fr) or 'no'} |")
             print()
 
     if a.aarch64:
@@ -136,7 +145,7 @@ def main():
         for title, sel in (("all frames", arows), ("frames without a scan", [r for r in arows if not has_scan(a.root, r[1], r[2])])):
             print(f"{title}:\n\n| rank | sequence | frame | aarch64 instructions | scan |\n|---:|---|---:|---:|---|")
             for k, (ir, seq, fr) in enumerate(sel[:a.top]):
-                print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {'yes' if has_scan(a.root, seq, fr) else 'no'} |")
+                print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {scan_kind(a.root, seq, fr) or 'no'} |")
             print()
     return 0
 
