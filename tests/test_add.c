@@ -148,6 +148,211 @@ static void test_add_paper_sweep_moves_into_points(void **state)
     g_cfg.mode = GOOD_ADD_PAPER;
 }
 
+/* ---- Algorithm 1, branch by branch, on hand-placed points ----
+ * A car straight ahead (yaw 0) at 15 m: its 2D box's bottom-edge ray meets the road at the near face,
+ * x = 15 - 3.88 / 2 = 13.06 m, and the yaw fit (yaw 0) pushes the centre back by l / 2 to x = 15.00 m,
+ * y = 0, z = -1.73 + 1.53 / 2 = -0.965 m. The sweep then moves the centre by 0.2 m per step along +x; a
+ * point at x = cx0 + o (on the axis, at the centre's height) is inside the cuboid of step i when
+ * |o - 0.2 i| <= 1.94. Clusters (5 points each unless said, spread 0.1 m across, inside the width):
+ *   A at o = -1.90: inside at step 0 only;  B at o = +2.10: inside at steps 1..20;
+ *   C at o = -1.50: inside at steps 0..2;   F at o = +10:  never inside within 20 steps. */
+static size_t cluster(size_t n, float x, float z, int k)
+{
+    int i;
+    for (i = 0; i < k; i++, n++) {
+        g_pts[4 * n + 0] = x;
+        g_pts[4 * n + 1] = -0.2f + 0.1f * (float)(i % 5);
+        g_pts[4 * n + 2] = z;
+        g_pts[4 * n + 3] = 0.0f;
+    }
+    return n;
+}
+
+static good_box2d_t g_b15;
+static good_box3d_t g_init; /* the initial cuboid (GOOD_ADD_NO_SWEEP) */
+
+static int setup_sweep(void **state)
+{
+    good_add_info_t info;
+    size_t n;
+    const good_box3d_t car = car_at(15.0f, 0.0f, 0.0f);
+    if (setup(state) != 0) {
+        return -1;
+    }
+    g_b15 = box_of(&car);
+    n = cluster(0, 25.0f, -0.965f, 5);
+    g_cfg.mode = GOOD_ADD_NO_SWEEP;
+    if (good_add_collect(&g_st, &g_cam, &g_b15, 1, g_pts, n, 4, NULL, g_plane) != GOOD_OK ||
+        good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &g_init, &info) != GOOD_OK) {
+        return -1;
+    }
+    g_cfg.mode = GOOD_ADD_PAPER;
+    return 0;
+}
+
+static void sweep_on(size_t n, const float *plane, good_box3d_t *out, good_add_info_t *info)
+{
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &g_b15, 1, g_pts, n, 4, NULL, plane), GOOD_OK);
+    assert_int_equal(g_st.n_pts[0], (uint16_t)n); /* every placed point is a non-ground frustum point */
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, plane, out, info), GOOD_OK);
+}
+
+static void test_alg1_initial_cuboid(void **state)
+{
+    (void)state;
+    /* the hand computation above */
+    assert_true(fabsf(g_init.center[0] - 15.0f) < 2e-3f);
+    assert_true(fabsf(g_init.center[1]) < 1e-3f);
+    assert_true(fabsf(g_init.center[2] - (-0.965f)) < 1e-4f);
+    assert_true(fabsf(g_init.yaw) < 1e-6f);
+}
+
+static void test_alg1_no_drop_keeps_original(void **state)
+{
+    good_box3d_t out;
+    good_add_info_t info;
+    const float cx0 = g_init.center[0];
+    size_t n;
+    (void)state;
+    /* F only: the count is 0 at every step, never drops: the original depth and z, not moved */
+    n = cluster(0, cx0 + 10.0f, -0.965f, 5);
+    sweep_on(n, g_plane, &out, &info);
+    assert_false(info.swept);
+    assert_true(info.depth_m == info.depth0_m);
+    assert_memory_equal(out.center, g_init.center, sizeof out.center);
+    assert_int_equal(info.best_count, 0);
+    /* B only: the count rises (0 -> 5) and never drops within 20 steps: still the original depth
+     * (Algorithm 1 moves only at a drop) */
+    n = cluster(0, cx0 + 2.10f, -0.965f, 5);
+    sweep_on(n, g_plane, &out, &info);
+    assert_false(info.swept);
+    assert_memory_equal(out.center, g_init.center, sizeof out.center);
+}
+
+static void test_alg1_drop_at_first_step(void **state)
+{
+    good_box3d_t out;
+    good_add_info_t info;
+    const float cx0 = g_init.center[0];
+    size_t n;
+    (void)state;
+    /* A: 5 inside at step 0, 0 at step 1: the drop at the first step -> one step back = the original
+     * depth, z on the mean ground there (the plane: -1.73 + 0.765) */
+    n = cluster(0, cx0 - 1.9f, -0.965f, 5);
+    sweep_on(n, g_plane, &out, &info);
+    assert_true(info.swept);
+    assert_true(info.depth_m == info.depth0_m);
+    assert_int_equal(info.best_count, 5);
+    assert_true(out.center[0] == g_init.center[0] && out.center[1] == g_init.center[1]);
+    assert_true(fabsf(out.center[2] - (-0.965f)) < 1e-6f);
+}
+
+static void test_alg1_drop_after_plateau(void **state)
+{
+    good_box3d_t out;
+    good_add_info_t info;
+    const float cx0 = g_init.center[0];
+    size_t n;
+    (void)state;
+    /* A (5) + B (6) + C (4): counts 9, 10, 10, 6: the first drop at step 3 -> step 2, the end of the
+     * plateau: depth0 + 0.4 m, 10 points */
+    n = cluster(0, cx0 - 1.9f, -0.965f, 5);
+    n = cluster(n, cx0 + 2.10f, -0.965f, 6);
+    n = cluster(n, cx0 - 1.5f, -0.965f, 4);
+    sweep_on(n, g_plane, &out, &info);
+    assert_true(info.swept);
+    assert_int_equal(info.best_count, 10);
+    assert_true(fabsf(info.depth_m - (info.depth0_m + 0.4f)) < 1e-4f);
+    assert_true(fabsf(out.center[0] - (cx0 + 0.4f)) < 1e-4f);
+    assert_true(fabsf(out.center[1] - g_init.center[1]) < 1e-4f);
+}
+
+static void test_alg1_z_kept_or_reseated(void **state)
+{
+    /* A road falling 1 cm per metre: on it the initial cuboid is not at 15 m, so it is re-made on that
+     * plane. Five points 1 mm under its top face, 0.5 m ahead of its centre: inside at steps 0..12 when
+     * z is kept (the paper: drop at 13 -> depth0 + 2.4 m); out at step 1 when each step's cuboid is
+     * re-seated on the road (2 mm lower per step: drop at 1 -> depth0) */
+    static const float slope[3] = {-1.73f, -0.01f, 0.0f};
+    good_box3d_t init, out;
+    good_add_info_t info;
+    size_t n;
+    (void)state;
+    n = cluster(0, 40.0f, -0.965f, 5);
+    g_cfg.mode = GOOD_ADD_NO_SWEEP;
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &g_b15, 1, g_pts, n, 4, NULL, slope), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, slope, &init, &info), GOOD_OK);
+    assert_true(fabsf(init.center[2] - (good_plane_z(slope, init.center[0], init.center[1]) + 0.765f)) < 1e-5f);
+    g_cfg.mode = GOOD_ADD_PAPER;
+    n = cluster(0, init.center[0] + 0.5f, init.center[2] + 0.765f - 0.001f, 5);
+    g_cfg.reseat_z = false;
+    sweep_on(n, slope, &out, &info);
+    assert_true(info.swept);
+    assert_true(fabsf(info.depth_m - (info.depth0_m + 2.4f)) < 1e-3f);
+    assert_int_equal(info.best_count, 5);
+    /* z after the sweep: the mean ground at the final depth (the plane there) + h / 2 */
+    assert_true(fabsf(out.center[2] - (good_plane_z(slope, out.center[0], out.center[1]) + 0.765f)) < 1e-5f);
+    g_cfg.reseat_z = true;
+    sweep_on(n, slope, &out, &info);
+    assert_true(info.swept);
+    assert_true(info.depth_m == info.depth0_m);
+}
+
+static void test_alg1_both_ways(void **state)
+{
+    good_box3d_t out;
+    good_add_info_t info;
+    const float cx0 = g_init.center[0];
+    size_t n;
+    (void)state;
+    g_cfg.mode = GOOD_ADD_BOTH_WAYS;
+    /* a cluster at o = +1.0: 5 inside for steps -4..14, a tie: the farthest, step 14 (depth0 + 2.8 m) */
+    n = cluster(0, cx0 + 1.0f, -0.965f, 5);
+    sweep_on(n, g_plane, &out, &info);
+    assert_true(info.swept);
+    assert_true(fabsf(info.depth_m - (info.depth0_m + 2.8f)) < 1e-4f);
+    /* and 7 at o = -3.0 (inside for steps -20..-6): the most points win, the farthest of them: step -6 */
+    n = cluster(n, cx0 - 3.0f, -0.965f, 7);
+    sweep_on(n, g_plane, &out, &info);
+    assert_int_equal(info.best_count, 7);
+    assert_true(fabsf(info.depth_m - (info.depth0_m - 1.2f)) < 1e-4f);
+    /* nothing inside anywhere: not moved */
+    n = cluster(0, cx0 + 10.0f, -0.965f, 5);
+    sweep_on(n, g_plane, &out, &info);
+    assert_false(info.swept);
+    assert_memory_equal(out.center, g_init.center, sizeof out.center);
+    g_cfg.mode = GOOD_ADD_PAPER;
+}
+
+static void test_add_truncated_bottom_from_points(void **state)
+{
+    /* A car 6 m ahead: its near face (4.06 m) is below the image (v = 480 > 375), so the box is cut at
+     * v = 375, whose ray meets the road at 720 * 1.65 / 187.5 = 6.34 m: the near side 2.3 m too far.
+     * With bottom_margin_px the near side is the 0.2-quantile of the frustum points' distance instead. */
+    good_rng_t r;
+    const good_box3d_t car = car_at(6.0f, 0.0f, 0.0f);
+    good_box2d_t b2 = box_of(&car);
+    good_box3d_t out;
+    good_add_info_t info;
+    size_t n;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 14u;
+    b2.v_max = fminf(b2.v_max, 375.0f);
+    assert_true(b2.v_max == 375.0f);
+    n = scene(&car, 3000, &r);
+    g_cfg.mode = GOOD_ADD_NO_SWEEP;
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_false(info.trunc_points);
+    assert_true(out.center[0] - car.center[0] > 1.5f); /* the ray alone: too far */
+    g_cfg.bottom_margin_px = 2.0f;
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_true(info.trunc_points);
+    assert_true(fabsf(out.center[0] - car.center[0]) < 0.5f);
+    g_cfg.bottom_margin_px = -1.0f;
+    g_cfg.mode = GOOD_ADD_PAPER;
+}
+
 static void test_add_bad_points(void **state)
 {
     good_rng_t r;
@@ -331,6 +536,13 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_add_recovers_depth, setup),
         cmocka_unit_test_setup(test_add_paper_sweep_moves_into_points, setup),
+        cmocka_unit_test_setup(test_alg1_initial_cuboid, setup_sweep),
+        cmocka_unit_test_setup(test_alg1_no_drop_keeps_original, setup_sweep),
+        cmocka_unit_test_setup(test_alg1_drop_at_first_step, setup_sweep),
+        cmocka_unit_test_setup(test_alg1_drop_after_plateau, setup_sweep),
+        cmocka_unit_test_setup(test_alg1_z_kept_or_reseated, setup_sweep),
+        cmocka_unit_test_setup(test_alg1_both_ways, setup_sweep),
+        cmocka_unit_test_setup(test_add_truncated_bottom_from_points, setup),
         cmocka_unit_test_setup(test_add_bad_points, setup),
         cmocka_unit_test_setup(test_add_horizon_border_capacity, setup),
         cmocka_unit_test_setup(test_add_frustum_over_capacity, setup),

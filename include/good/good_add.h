@@ -41,7 +41,8 @@ extern "C" {
 /** Depth search. */
 typedef enum good_add_mode {
     GOOD_ADD_PAPER = 0,     /**< Algorithm 1: away from the camera while the count does not drop */
-    GOOD_ADD_BOTH_WAYS = 1  /**< both ways, n_steps each: the depth with the most points (ties: farthest) */
+    GOOD_ADD_BOTH_WAYS = 1, /**< both ways, n_steps each: the depth with the most points (ties: farthest) */
+    GOOD_ADD_NO_SWEEP = 2   /**< the initial cuboid as placed (no sweep): to measure what the sweep does */
 } good_add_mode_t;
 
 /** Add parameters (defaults: good_add_config_default). */
@@ -62,6 +63,12 @@ typedef struct good_add_config {
     uint8_t n_steps;       /**< sweep steps N, 1..200 */
     uint8_t mode;          /**< good_add_mode_t */
     bool camera_only;      /**< add with no LiDAR support too (at the ground-ray depth, score halved) */
+    bool reseat_z;         /**< sweep: each step's cuboid on the ground under it (false: the paper's Algorithm 1,
+                                z kept during the sweep and set on the mean ground at the depth it ends at) */
+    float bottom_margin_px; /**< a box whose bottom edge is within this of the image's bottom edge has no visible
+                                 ground contact: its near side is put at the trunc_quantile of its frustum points'
+                                 horizontal distance instead of the ground ray's hit (< 0: off, the ray always) */
+    float trunc_quantile;  /**< that quantile, [0, 1] */
     uint16_t ccd_max_iterations; /**< libccd GJK iteration bound, >= 1 */
 } good_add_config_t;
 
@@ -84,6 +91,7 @@ typedef enum good_add_outcome {
 typedef struct good_add_info {
     uint8_t outcome;      /**< good_add_outcome_t */
     bool swept;           /**< the sweep moved the cuboid */
+    bool trunc_points;    /**< the bottom edge was cut: the near side came from the frustum points */
     uint16_t n_points;    /**< non-ground frustum points used */
     uint16_t best_count;  /**< points inside the final cuboid */
     float depth0_m;       /**< horizontal distance camera -> centre before the sweep */

@@ -42,6 +42,9 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->n_steps = 20;
     cfg->mode = GOOD_ADD_PAPER;
     cfg->camera_only = false;
+    cfg->reseat_z = true;
+    cfg->bottom_margin_px = -1.0f;
+    cfg->trunc_quantile = 0.2f;
     cfg->ccd_max_iterations = 100;
 }
 
@@ -56,7 +59,8 @@ good_status_t good_add_init(good_add_state_t *st, const good_add_config_t *cfg, 
         !(cfg->min_height_px >= 0.0f) || !isfinite(cfg->step_m) || !isfinite(cfg->max_range_m) ||
         !isfinite(cfg->ground_radius_m) || !isfinite(cfg->nonground_m) || !isfinite(cfg->min_height_px) ||
         cfg->max_points < 8u || cfg->max_points > 8192u || cfg->n_yaw < 1u || cfg->n_yaw > 64u ||
-        cfg->n_steps < 1u || cfg->n_steps > 200u || cfg->mode > GOOD_ADD_BOTH_WAYS || cfg->ccd_max_iterations < 1u) {
+        cfg->n_steps < 1u || cfg->n_steps > 200u || cfg->mode > GOOD_ADD_NO_SWEEP || cfg->ccd_max_iterations < 1u || !isfinite(cfg->bottom_margin_px) ||
+        !(cfg->trunc_quantile >= 0.0f && cfg->trunc_quantile <= 1.0f)) {
         return GOOD_ERR_INVAL;
     }
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
@@ -266,6 +270,36 @@ static good_status_t ground_hit(const good_add_config_t *cfg, const good_add_cam
     return st;
 }
 
+/* The q-quantile of the n frustum points' distance from the camera along the horizontal ray (rx, ry), by
+ * bisection over the values (no buffer, 32 halvings of the range). */
+static float ray_quantile(const float *pts, uint16_t n, const add_fit_t *fit, float q)
+{
+    float lo = INFINITY, hi = -INFINITY;
+    const uint32_t want = (uint32_t)(q * (float)(n - 1u)) + 1u; /* the want-th smallest, 1-based */
+    uint16_t i;
+    int it;
+    for (i = 0; i < n; i++) {
+        const float t = (pts[3u * i] - (float)fit->C[0]) * fit->rx + (pts[3u * i + 1u] - (float)fit->C[1]) * fit->ry;
+        lo = t < lo ? t : lo;
+        hi = t > hi ? t : hi;
+    }
+    for (it = 0; it < 32 && hi - lo > 1e-3f; it++) {
+        const float mid = 0.5f * (lo + hi);
+        uint32_t cnt = 0;
+        for (i = 0; i < n; i++) {
+            const float t =
+                (pts[3u * i] - (float)fit->C[0]) * fit->rx + (pts[3u * i + 1u] - (float)fit->C[1]) * fit->ry;
+            cnt += (uint32_t)(t <= mid);
+        }
+        if (cnt >= want) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    return hi;
+}
+
 /* The yaw whose cuboid (pushed back along the ray by its half extent, on the ground) projects closest to
  * b2 (IoU) among n_yaw samples over [0, pi); then the cuboid placed at that yaw. Returns the best IoU. */
 static float fit_yaw(const good_add_config_t *cfg, const good_add_camera_t *cam, const good_box2d_t *b2,
@@ -310,8 +344,16 @@ static float fit_yaw(const good_add_config_t *cfg, const good_add_camera_t *cam,
     return best_iou;
 }
 
+/* The centre height of the cuboid at step (x, y) of the sweep: on the ground there (reseat_z), or the
+ * initial cuboid's (the paper's Algorithm 1 moves the box along the ray and keeps its z). */
+static float step_z(const good_add_config_t *cfg, const good_ground_state_t *ground, const float plane[3],
+                    const add_fit_t *fit, float x, float y)
+{
+    return cfg->reseat_z ? ground_z(ground, plane, x, y) + fit->hh : fit->cz;
+}
+
 /* The depth sweep along the ray over the n frustum points pts (Algorithm 1, or both ways); moves the
- * cuboid to the best depth, on the mean ground there. */
+ * cuboid to the best depth, on the mean ground there. GOOD_ADD_NO_SWEEP: counts only. */
 static void sweep(const good_add_config_t *cfg, const float *pts, uint16_t n, const good_ground_state_t *ground,
                   const float plane[3], add_fit_t *fit, good_add_info_t *info)
 {
@@ -320,11 +362,13 @@ static void sweep(const good_add_config_t *cfg, const float *pts, uint16_t n, co
     uint16_t best = count_inside(pts, n, fit->cx, fit->cy, fit->cz, fit->c_yaw, fit->s_yaw, fit->hl, fit->hw, fit->hh);
     const uint16_t c0 = best;
     bool moved = false;
-    if (cfg->mode == GOOD_ADD_PAPER) {
+    if (cfg->mode == GOOD_ADD_NO_SWEEP) {
+        /* the initial cuboid */
+    } else if (cfg->mode == GOOD_ADD_PAPER) {
         uint16_t prev = c0;
         for (i = 1; i <= N; i++) {
             const float x = fit->cx + (float)i * cfg->step_m * fit->rx, y = fit->cy + (float)i * cfg->step_m * fit->ry;
-            const uint16_t ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + fit->hh, fit->c_yaw,
+            const uint16_t ci = count_inside(pts, n, x, y, step_z(cfg, ground, plane, fit, x, y), fit->c_yaw,
                                              fit->s_yaw, fit->hl, fit->hw, fit->hh);
             if (ci < prev) { /* the first drop: one step back */
                 best_i = i - 1;
@@ -341,7 +385,7 @@ static void sweep(const good_add_config_t *cfg, const float *pts, uint16_t n, co
             if (i == 0 || info->depth0_m + (float)i * cfg->step_m < 0.5f) {
                 continue;
             }
-            ci = count_inside(pts, n, x, y, ground_z(ground, plane, x, y) + fit->hh, fit->c_yaw, fit->s_yaw, fit->hl,
+            ci = count_inside(pts, n, x, y, step_z(cfg, ground, plane, fit, x, y), fit->c_yaw, fit->s_yaw, fit->hl,
                               fit->hw, fit->hh);
             if (ci > best || (ci == best && ci > 0u && i > best_i)) {
                 /* ties: the farthest, as Algorithm 1 walks to the end of a plateau
@@ -395,6 +439,18 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
     if (rs != GOOD_OK) {
         return rs;
     }
+    n = st->n_pts[j];
+    if (cfg->bottom_margin_px >= 0.0f && b2->v_max >= cam->height_px - cfg->bottom_margin_px &&
+        n >= cfg->min_points && n > 0u) {
+        /* the bottom edge is cut by the image: the ray's hit is short of the object; its near side from the
+         * frustum points instead (same direction) */
+        const float q = ray_quantile(st->pts + j * (size_t)cfg->max_points * 3u, n, &fit, cfg->trunc_quantile);
+        if (q > 0.1f && q <= cfg->max_range_m) {
+            fit.gx = (float)fit.C[0] + q * fit.rx;
+            fit.gy = (float)fit.C[1] + q * fit.ry;
+            info->trunc_points = true;
+        }
+    }
     /* yaw that fits the box best; the cuboid's near side touches the ground hit */
     fit.hl = 0.5f * prior[0];
     fit.hw = 0.5f * prior[1];
@@ -403,7 +459,6 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
     info->fit_iou = best_iou > 0.0f ? best_iou : 0.0f;
     info->depth0_m = info->depth_m = sqrtf((fit.cx - (float)fit.C[0]) * (fit.cx - (float)fit.C[0]) +
                                            (fit.cy - (float)fit.C[1]) * (fit.cy - (float)fit.C[1]));
-    n = st->n_pts[j];
     info->n_points = n;
     box->size_m[0] = prior[0];
     box->size_m[1] = prior[1];

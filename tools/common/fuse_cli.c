@@ -18,7 +18,8 @@ void fuse_cli_usage(FILE *f)
           "              --kod-max-occlusion SHARE\n"
           "              --w-ground W  --w-ratio W  --no-ground (plane, not the grid)\n"
           "              --refine-on-plane (frames without a grid: ground term against the plane)\n"
-          "              --add-mode paper|both  --add-score-scale S  --add-min-score S  --add-min-height PX\n"
+          "              --add-mode paper|both|none  --add-z keep|reseat  --add-bottom-margin PX  --add-trunc-quantile Q\n"
+          "              --add-score-scale S  --add-min-score S  --add-min-height PX\n"
           "              --add-steps N  --add-step M  --add-min-points N  --add-explained-iou I  --add-camera-only\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL  --ratio-tol T (shape prior dead zone)\n"
           "              --refine-iou2d-min I  --refine-iou2d-max I  --refine-border PX (refine gates; off: 0 1 -1)\n"
@@ -107,8 +108,16 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
     else if (ARG("--add-mode")) {
         if (strcmp(v, "paper") == 0) cfg->add.mode = GOOD_ADD_PAPER;
         else if (strcmp(v, "both") == 0) cfg->add.mode = GOOD_ADD_BOTH_WAYS;
+        else if (strcmp(v, "none") == 0) cfg->add.mode = GOOD_ADD_NO_SWEEP;
         else goto bad;
     }
+    else if (ARG("--add-z")) {
+        if (strcmp(v, "keep") == 0) cfg->add.reseat_z = false;
+        else if (strcmp(v, "reseat") == 0) cfg->add.reseat_z = true;
+        else goto bad;
+    }
+    else if (ARG("--add-bottom-margin")) cfg->add.bottom_margin_px = strtof(v, NULL);
+    else if (ARG("--add-trunc-quantile")) cfg->add.trunc_quantile = strtof(v, NULL);
     else if (ARG("--add-score-scale")) cfg->add.score_scale = strtof(v, NULL);
     else if (ARG("--add-min-score")) {
         int c;

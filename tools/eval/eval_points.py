@@ -1,0 +1,293 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""The point-dependent stages (add, the ground term, the ground grid) rung by rung, on the frames with scans.
+
+    eval_points.py GOOD_KITTI --data ../shared/data [--rungs NAME,...|all] [--sets NAME,...] [--out DIR]
+                   [--md FILE] [--jobs 2] [--list]
+
+Sets (each a fold of its own; a frame counts only where a LiDAR scan exists, velodyne/ or velodyne_reduced/):
+  0000      KITTI tracking 0000, all 154 frames (reduced scans), PointRCNN + RRC
+  0001      KITTI tracking 0001 frames 0-30 (full 64-beam scans), PointRCNN + RRC
+  singles   KITTI tracking 0007 55/93/302, 0009 151, 0020 611/723 (reduced scans), PointRCNN + RRC
+The whole sequence runs (the tracker needs none here: every rung has --no-track), and only the frames with a
+scan are scored. Per rung, set and class (Car, Pedestrian, Cyclist): AP R40 3D / BEV moderate, centre-distance
+AP (mean over 0.5/1/2/4 m), the recall reached at the class IoU (3D and BEV, moderate GT), the recall at 1 m and
+0.5 m BEV centre distance (moderate GT, one-to-one, nearest first), the moderate GT count, and for the added
+cuboids: how many, how many hit a GT box of their class (2D IoU >= 0.5), and their depth error (camera z, m)
+median / p90. A rung's added cuboids are also paired with the 'no sweep' rung's (same frame and 2D box): the
+depth error before and after the sweep on the same boxes.
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import kitti_eval  # noqa: E402
+import shared_data  # noqa: E402
+
+CLASSES = ("Car", "Pedestrian", "Cyclist")
+SETS = {
+    "0000": ("pointrcnn", {"0000": None}),
+    "0001": ("pointrcnn", {"0001": range(0, 31)}),
+    "singles": ("pointrcnn", {"0007": (55, 93, 302), "0009": (151,), "0020": (611, 723)}),
+}
+# Every rung spelt out (--no-track: the stages alone). 'reference' is today's default.
+RUNGS = {
+    "no-add": ["--no-add"],
+    "add-no-sweep": ["--add-mode", "none"],
+    "add-paper": ["--add-mode", "paper"],
+    "add-both": ["--add-mode", "both"],
+}
+BASE = ["--no-track"]
+
+
+def scan_frames(training, seq, frames, n_frames):
+    cand = range(n_frames) if frames is None else frames
+    return sorted(f for f in cand if shared_data.scan_path(training, seq, f)[0] is not None)
+
+
+def run(good_kitti, root, seq, det3d, out_dir, flags):
+    os.makedirs(out_dir, exist_ok=True)
+    cmd = [good_kitti, "--root", root, "--seq", seq, "--det3d", det3d, "--det2d", "rrc",
+           "--out", os.path.join(out_dir, f"{seq}.txt"), "--objects", os.path.join(out_dir, f"{seq}.obj"),
+           "--stats", os.path.join(out_dir, f"{seq}.stats")] + BASE + flags
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(" ".join(cmd) + "\n" + r.stderr)
+    stats = {}
+    with open(os.path.join(out_dir, f"{seq}.stats")) as f:
+        for line in f:
+            p = line.split()
+            if len(p) == 2:
+                stats[p[0]] = float(p[1])
+    return stats
+
+
+def iou2d(a, b):
+    iw = min(a[2], b[2]) - max(a[0], b[0])
+    ih = min(a[3], b[3]) - max(a[1], b[1])
+    if iw <= 0 or ih <= 0:
+        return 0.0
+    inter = iw * ih
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
+
+
+def moderate_mask(g, cls):
+    """GT of class cls that counts at moderate difficulty (KITTI: height >= 25 px, occlusion <= 1,
+    truncation <= 0.3)."""
+    h = g.box2d[:, 3] - g.box2d[:, 1]
+    tr = np.array([{0.0: 0.0, 1.0: 0.3, 2.0: 0.5}.get(t, t) for t in g.trunc.tolist()]) if len(g) else np.zeros(0)
+    return (g.type == cls.lower()) & (g.occ <= 1) & (tr <= 0.3) & (h >= 25.0)
+
+
+def centre_recall(g, d, cls, dist):
+    """Share of moderate GT of cls with a detection of cls within dist (BEV, one-to-one, nearest first)."""
+    gm = moderate_mask(g, cls)
+    gg, dd = g.subset(gm), d.subset(d.type == cls.lower())
+    hit = 0
+    for k in np.unique(gg.key):
+        gi = np.flatnonzero(gg.key == k)
+        di = np.flatnonzero(dd.key == k)
+        if len(di) == 0:
+            continue
+        dm = np.hypot(gg.xyz[gi, 0][:, None] - dd.xyz[di, 0][None, :], gg.xyz[gi, 2][:, None] - dd.xyz[di, 2][None, :])
+        used_g, used_d = set(), set()
+        for flat in np.argsort(dm, axis=None):
+            a, b = np.unravel_index(flat, dm.shape)
+            if dm[a, b] > dist:
+                break
+            if a in used_g or b in used_d:
+                continue
+            used_g.add(a)
+            used_d.add(b)
+        hit += len(used_g)
+    return (100.0 * hit / int(gm.sum())) if gm.sum() else None, int(gm.sum())
+
+
+def added_boxes(out_dir, seq, keep):
+    """[(frame, idx_2d, class, box2d, cam z)] of the added cuboids in the scored frames."""
+    res = []
+    with open(os.path.join(out_dir, f"{seq}.txt")) as r, open(os.path.join(out_dir, f"{seq}.obj")) as o:
+        objs = [line.split() for line in o if not line.startswith("#")]
+        for line, ob in zip(r, objs):
+            p = line.split()
+            fr = int(p[0])
+            if ob[1] != "added" or fr not in keep:
+                continue
+            res.append((fr, int(ob[4]), p[2], [float(x) for x in p[6:10]], float(p[15])))
+    return res
+
+
+def gt_boxes(root, seq):
+    gt = {}
+    with open(os.path.join(root, "training", "label_02", f"{seq}.txt")) as f:
+        for line in f:
+            p = line.split()
+            if len(p) >= 17 and p[2] in CLASSES:
+                gt.setdefault(int(p[0]), []).append((p[2], [float(x) for x in p[6:10]], float(p[15])))
+    return gt
+
+
+def depth_errors(added, gt):
+    """{(frame, idx_2d): (class, |dz|)} for the added cuboids that hit a GT box of their class (2D IoU >= 0.5)."""
+    out = {}
+    for fr, j, c, b2, z in added:
+        best = max(((iou2d(b2, g[1]), g) for g in gt.get(fr, []) if g[0] == c), default=(0.0, None))
+        if best[0] >= 0.5:
+            out[(fr, j)] = (c, abs(z - best[1][2]))
+    return out
+
+
+def score_set(data, set_name, rung_dir):
+    """Metrics of one set in one rung's output folder."""
+    det3d, seqs = SETS[set_name]
+    root = os.path.join(data, "kitti_tracking")
+    training = os.path.join(root, "training")
+    seqmap = kitti_eval.read_seqmap(root, list(seqs))
+    keep = {s: set(scan_frames(training, s, seqs[s], b)) for s, a, b in seqmap}
+    gt = kitti_eval.load_groundtruth(root, seqmap)
+    det = kitti_eval.load_results(rung_dir, seqmap, warn=lambda m: None)
+
+    def in_scan(b):
+        return np.array([f in keep[seqmap[s][0]] for s, f in zip(b.seq.tolist(), b.frame.tolist())], bool) \
+            if len(b) else np.zeros(0, bool)
+
+    gt, det = gt.subset(in_scan(gt)), det.subset(in_scan(det))
+    res = kitti_eval.evaluate_boxes(gt, det, seqmap, CLASSES, False, kitti_eval.Protocol())
+    out = {"frames": sum(len(v) for v in keep.values()), "classes": {}, "added": {}, "depth": {}}
+    for c in CLASSES:
+        r = res["pooled"][c]
+        row = {"n_gt": r["3d"]["moderate"]["n_gt"]}
+        for m in ("3d", "bev"):
+            row[f"{m}_mod"] = r[m]["moderate"]["ap"]
+            rec = r[m]["moderate"]["recall"]
+            row[f"{m}_recall"] = 100.0 * max(rec) if row["n_gt"] else None
+        row["cd"] = r["center_distance"]["mean"]
+        row["r1m"], _ = centre_recall(gt, det, c, 1.0)
+        row["r05m"], _ = centre_recall(gt, det, c, 0.5)
+        out["classes"][c] = row
+    for s in seqs:
+        added = added_boxes(rung_dir, s, keep[s])
+        errs = depth_errors(added, gt_boxes(root, s))
+        for fr, j, c, _, _ in added:
+            out["added"][c] = out["added"].get(c, 0) + 1
+        for (fr, j), (c, e) in errs.items():
+            out["depth"][f"{s}/{fr}/{j}"] = (c, e)
+    return out
+
+
+def pct(vals, q):
+    return float(np.percentile(vals, q)) if len(vals) else None
+
+
+def fmt(x, nd=2):
+    return "n/a" if x is None else f"{x:.{nd}f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("good_kitti")
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--rungs", default="all", help="comma-separated rung names, or all (see --list)")
+    ap.add_argument("--sets", default=",".join(SETS))
+    ap.add_argument("--extra", default="", help="more good-kitti arguments for every rung")
+    ap.add_argument("--rung", action="append", default=[], metavar="NAME=ARGS",
+                    help="an extra rung (repeatable): NAME=good-kitti arguments")
+    ap.add_argument("--out", help="work folder (default: a temporary one)")
+    ap.add_argument("--md", help="also write the tables to this file")
+    ap.add_argument("--json", help="write every figure to this file")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--list", action="store_true", help="print the rungs and exit")
+    a = ap.parse_args()
+    rungs = dict(RUNGS)
+    for spec in a.rung:
+        name, _, args = spec.partition("=")
+        rungs[name] = args.split()
+    if a.list:
+        for k, v in rungs.items():
+            print(f"{k}: {' '.join(BASE + v)}")
+        return 0
+    rc = shared_data.missing(os.path.join(a.data, "kitti_tracking", "training", "velodyne_reduced"))
+    if rc is not None:
+        return rc
+    names = list(rungs) if a.rungs == "all" else a.rungs.split(",")
+    names += [s.partition("=")[0] for s in a.rung if s.partition("=")[0] not in names]
+    sets = a.sets.split(",")
+    work = a.out or tempfile.mkdtemp(prefix="good_points_")
+    extra = a.extra.split()
+    jobs = []
+    for n in names:
+        for s in sets:
+            det3d, seqs = SETS[s]
+            for q in seqs:
+                jobs.append((n, s, q, det3d))
+    print(f"eval_points: {len(names)} rungs x {len(sets)} sets ({len(jobs)} good-kitti runs) in {work}", flush=True)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        futs = {ex.submit(run, a.good_kitti, os.path.join(a.data, "kitti_tracking"), q, det3d,
+                          os.path.join(work, n), rungs[n] + extra): (n, q) for n, s, q, det3d in jobs}
+        for k, fu in enumerate(concurrent.futures.as_completed(futs), 1):
+            fu.result()
+            if k % 10 == 0 or k == len(futs):
+                print(f"  {k}/{len(futs)} runs done", flush=True)
+    res = {n: {s: score_set(a.data, s, os.path.join(work, n)) for s in sets} for n in names}
+    lines = []
+    for s in sets + ["pooled"]:
+        if s == "pooled":
+            continue
+        fr = res[names[0]][s]["frames"]
+        lines.append(f"### {s} ({fr} frames with a scan)\n")
+        lines.append("| rung | class | GT mod | 3D mod | BEV mod | CD AP | 3D recall | BEV recall | <=1 m | <=0.5 m "
+                     "| added | hit GT | depth err med / p90 (m) |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+        for c in CLASSES:
+            for n in names:
+                r = res[n][s]
+                row = r["classes"][c]
+                if not row["n_gt"]:
+                    continue
+                de = [e for cc, e in r["depth"].values() if cc == c]
+                lines.append(f"| {n} | {c} | {row['n_gt']} | {fmt(row['3d_mod'])} | {fmt(row['bev_mod'])} | "
+                             f"{fmt(row['cd'])} | {fmt(row['3d_recall'])} | {fmt(row['bev_recall'])} | "
+                             f"{fmt(row['r1m'])} | {fmt(row['r05m'])} | {r['added'].get(c, 0)} | {len(de)} | "
+                             f"{fmt(pct(de, 50))} / {fmt(pct(de, 90))} |")
+        lines.append("")
+    if "add-no-sweep" in names:
+        lines.append("### Depth error of the same added cuboids before (add-no-sweep) and after each rung's sweep\n")
+        lines.append("| rung | class | paired | before med / p90 (m) | after med / p90 (m) |")
+        lines.append("|---|---|---:|---|---|")
+        for n in names:
+            if n in ("no-add", "add-no-sweep"):
+                continue
+            for c in CLASSES:
+                b, t = [], []
+                for s in sets:
+                    d0, d1 = res["add-no-sweep"][s]["depth"], res[n][s]["depth"]
+                    for k in d1:
+                        if k in d0 and d1[k][0] == c:
+                            b.append(d0[k][1])
+                            t.append(d1[k][1])
+                if b:
+                    lines.append(f"| {n} | {c} | {len(b)} | {fmt(pct(b, 50))} / {fmt(pct(b, 90))} | "
+                                 f"{fmt(pct(t, 50))} / {fmt(pct(t, 90))} |")
+        lines.append("")
+    text = "\n".join(lines)
+    print(text)
+    if a.md:
+        with open(a.md, "w") as f:
+            f.write(text + "\n")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"rungs": {n: rungs[n] for n in names}, "results": res}, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
