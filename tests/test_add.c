@@ -353,6 +353,31 @@ static void test_add_truncated_bottom_from_points(void **state)
     g_cfg.mode = GOOD_ADD_PAPER;
 }
 
+static void test_add_yaw_from_points(void **state)
+{
+    /* A car at 20 m turned by 0.65 rad (37 degrees): the 2D fit samples the yaw every 15 degrees, so it is
+     * at least 7 degrees off; the L-shape fit to the points of its near face and top recovers it within 5
+     * degrees, modulo 180 */
+    good_rng_t r;
+    const good_box3d_t car = car_at(20.0f, 1.0f, 0.65f);
+    const good_box2d_t b2 = box_of(&car);
+    good_box3d_t out;
+    good_add_info_t info;
+    size_t n;
+    (void)state;
+    r.s = 0x9E3779B97F4A7C15ull * 15u;
+    n = scene(&car, 3000, &r);
+    assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_false(info.yaw_from_points);
+    assert_true(fabsf(good_wrap_pi(2.0f * (out.yaw - car.yaw))) > 2.0f * 0.122f);
+    g_cfg.yaw_points = 45;
+    assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
+    assert_true(info.yaw_from_points);
+    assert_true(fabsf(good_wrap_pi(2.0f * (out.yaw - car.yaw))) < 2.0f * 0.0873f);
+    g_cfg.yaw_points = 0;
+}
+
 static void test_add_bad_points(void **state)
 {
     good_rng_t r;
@@ -543,6 +568,7 @@ int main(void)
         cmocka_unit_test_setup(test_alg1_z_kept_or_reseated, setup_sweep),
         cmocka_unit_test_setup(test_alg1_both_ways, setup_sweep),
         cmocka_unit_test_setup(test_add_truncated_bottom_from_points, setup),
+        cmocka_unit_test_setup(test_add_yaw_from_points, setup),
         cmocka_unit_test_setup(test_add_bad_points, setup),
         cmocka_unit_test_setup(test_add_horizon_border_capacity, setup),
         cmocka_unit_test_setup(test_add_frustum_over_capacity, setup),

@@ -69,6 +69,10 @@ typedef struct good_add_config {
                                  ground contact: its near side is put at the trunc_quantile of its frustum points'
                                  horizontal distance instead of the ground ray's hit (< 0: off, the ray always) */
     float trunc_quantile;  /**< that quantile, [0, 1] */
+    uint8_t yaw_points;    /**< after the sweep, the yaw of a class whose prior length exceeds its width by 20 %
+                                is fitted to the bird's-eye outline of the frustum points near the cuboid (L-shape
+                                closeness over 0..90 degrees in yaw_points steps; the one of yaw, yaw + 90 degrees
+                                nearer the 2D fit's), when at least 10 points are there; 0: off, the 2D fit's yaw */
     uint16_t ccd_max_iterations; /**< libccd GJK iteration bound, >= 1 */
 } good_add_config_t;
 
@@ -92,6 +96,7 @@ typedef struct good_add_info {
     uint8_t outcome;      /**< good_add_outcome_t */
     bool swept;           /**< the sweep moved the cuboid */
     bool trunc_points;    /**< the bottom edge was cut: the near side came from the frustum points */
+    bool yaw_from_points; /**< the yaw was fitted to the points (yaw_points) */
     uint16_t n_points;    /**< non-ground frustum points used */
     uint16_t best_count;  /**< points inside the final cuboid */
     float depth0_m;       /**< horizontal distance camera -> centre before the sweep */

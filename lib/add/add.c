@@ -45,6 +45,7 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->reseat_z = true;
     cfg->bottom_margin_px = -1.0f;
     cfg->trunc_quantile = 0.2f;
+    cfg->yaw_points = 0;
     cfg->ccd_max_iterations = 100;
 }
 
@@ -60,7 +61,7 @@ good_status_t good_add_init(good_add_state_t *st, const good_add_config_t *cfg, 
         !isfinite(cfg->ground_radius_m) || !isfinite(cfg->nonground_m) || !isfinite(cfg->min_height_px) ||
         cfg->max_points < 8u || cfg->max_points > 8192u || cfg->n_yaw < 1u || cfg->n_yaw > 64u ||
         cfg->n_steps < 1u || cfg->n_steps > 200u || cfg->mode > GOOD_ADD_NO_SWEEP || cfg->ccd_max_iterations < 1u || !isfinite(cfg->bottom_margin_px) ||
-        !(cfg->trunc_quantile >= 0.0f && cfg->trunc_quantile <= 1.0f)) {
+        !(cfg->trunc_quantile >= 0.0f && cfg->trunc_quantile <= 1.0f) || cfg->yaw_points > 90u) {
         return GOOD_ERR_INVAL;
     }
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
@@ -406,6 +407,75 @@ static void sweep(const good_add_config_t *cfg, const float *pts, uint16_t n, co
     info->best_count = best;
 }
 
+/* The L-shape closeness of the bird's-eye points (a, b) (metres, centred) on axes at angle th: each point's
+ * distance to the nearer of the two edges of its axis' extent, the nearer axis; sum of 1 / max(d, 5 cm). */
+static float closeness(const float *pts, uint16_t n, const add_fit_t *fit, float r2, float th)
+{
+    const float c = cosf(th), s = sinf(th);
+    float a_lo = INFINITY, a_hi = -INFINITY, b_lo = INFINITY, b_hi = -INFINITY, score = 0.0f;
+    uint16_t i;
+    for (i = 0; i < n; i++) {
+        const float dx = pts[3u * i] - fit->cx, dy = pts[3u * i + 1u] - fit->cy;
+        if (dx * dx + dy * dy <= r2) {
+            const float a = c * dx + s * dy, b = -s * dx + c * dy;
+            a_lo = a < a_lo ? a : a_lo;
+            a_hi = a > a_hi ? a : a_hi;
+            b_lo = b < b_lo ? b : b_lo;
+            b_hi = b > b_hi ? b : b_hi;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        const float dx = pts[3u * i] - fit->cx, dy = pts[3u * i + 1u] - fit->cy;
+        if (dx * dx + dy * dy <= r2) {
+            const float a = c * dx + s * dy, b = -s * dx + c * dy;
+            const float da = fminf(a_hi - a, a - a_lo), db = fminf(b_hi - b, b - b_lo);
+            score += 1.0f / fmaxf(fminf(da, db), 0.05f);
+        }
+    }
+    return score;
+}
+
+/* The yaw of the L-shape that fits the points within the cuboid's circumcircle (x 1.2) best; keeps fit->yaw
+ * with fewer than 10 such points. */
+static void fit_yaw_points(const good_add_config_t *cfg, const float *pts, uint16_t n, add_fit_t *fit,
+                           good_add_info_t *info)
+{
+    const float r = 1.2f * sqrtf(fit->hl * fit->hl + fit->hw * fit->hw);
+    const float r2 = r * r;
+    float best = -1.0f, best_th = 0.0f, d;
+    uint16_t i, m = 0;
+    for (i = 0; i < n; i++) {
+        const float dx = pts[3u * i] - fit->cx, dy = pts[3u * i + 1u] - fit->cy;
+        m = (uint16_t)(m + (dx * dx + dy * dy <= r2));
+    }
+    if (m < 10u) {
+        return;
+    }
+    for (i = 0; i < cfg->yaw_points; i++) {
+        const float th = (float)i * (0.5f * GOOD_PI_F) / (float)cfg->yaw_points;
+        const float sc = closeness(pts, n, fit, r2, th);
+        if (sc > best) {
+            best = sc;
+            best_th = th;
+        }
+    }
+    /* th or th + 90 degrees: the one whose cuboid holds more of the points; on a tie the one nearer the 2D
+     * fit's yaw (modulo 180 degrees: neither can tell front from back) */
+    {
+        const float th2 = best_th + 0.5f * GOOD_PI_F;
+        const uint16_t n1 = count_inside(pts, n, fit->cx, fit->cy, fit->cz, cosf(best_th), sinf(best_th), fit->hl,
+                                         fit->hw, fit->hh);
+        const uint16_t n2 =
+            count_inside(pts, n, fit->cx, fit->cy, fit->cz, cosf(th2), sinf(th2), fit->hl, fit->hw, fit->hh);
+        d = fabsf(good_wrap_pi(2.0f * (best_th - fit->yaw))) > 0.5f * GOOD_PI_F ? 0.5f * GOOD_PI_F : 0.0f;
+        d = n1 > n2 ? 0.0f : (n2 > n1 ? 0.5f * GOOD_PI_F : d);
+    }
+    fit->yaw = best_th + d;
+    fit->c_yaw = cosf(fit->yaw);
+    fit->s_yaw = sinf(fit->yaw);
+    info->yaw_from_points = true;
+}
+
 good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_add_camera_t *cam,
                              const good_ground_state_t *ground, const float plane[3], good_box3d_t *box,
                              good_add_info_t *info)
@@ -474,6 +544,10 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
         return cfg->camera_only ? GOOD_OK : GOOD_NOTE_REJECTED;
     }
     sweep(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, ground, plane, &fit, info); /* Algorithm 1 */
+    if (cfg->yaw_points > 0u && prior[0] > 1.2f * prior[1]) {
+        fit_yaw_points(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, &fit, info);
+        box->yaw = good_wrap_pi(fit.yaw);
+    }
     box->center[0] = fit.cx;
     box->center[1] = fit.cy;
     box->center[2] = fit.cz;

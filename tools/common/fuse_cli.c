@@ -19,6 +19,7 @@ void fuse_cli_usage(FILE *f)
           "              --w-ground W  --w-ratio W  --no-ground (plane, not the grid)\n"
           "              --refine-on-plane (frames without a grid: ground term against the plane)\n"
           "              --add-mode paper|both|none  --add-z keep|reseat  --add-bottom-margin PX  --add-trunc-quantile Q\n"
+          "              --add-yaw-points N (yaw fitted to the points, N steps over 90 degrees; 0 off)\n"
           "              --add-score-scale S  --add-min-score S  --add-min-height PX\n"
           "              --add-steps N  --add-step M  --add-min-points N  --add-explained-iou I  --add-camera-only\n"
           "              --bound-xy M  --bound-yaw R  --bound-size REL  --ratio-tol T (shape prior dead zone)\n"
@@ -118,6 +119,7 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
     }
     else if (ARG("--add-bottom-margin")) cfg->add.bottom_margin_px = strtof(v, NULL);
     else if (ARG("--add-trunc-quantile")) cfg->add.trunc_quantile = strtof(v, NULL);
+    else if (ARG("--add-yaw-points")) cfg->add.yaw_points = (uint8_t)atoi(v);
     else if (ARG("--add-score-scale")) cfg->add.score_scale = strtof(v, NULL);
     else if (ARG("--add-min-score")) {
         int c;

@@ -122,7 +122,7 @@ def added_boxes(out_dir, seq, keep):
             fr = int(p[0])
             if ob[1] != "added" or fr not in keep:
                 continue
-            res.append((fr, int(ob[4]), p[2], [float(x) for x in p[6:10]], float(p[15])))
+            res.append((fr, int(ob[4]), p[2], [float(x) for x in p[6:10]], float(p[15]), float(p[16])))
     return res
 
 
@@ -132,17 +132,19 @@ def gt_boxes(root, seq):
         for line in f:
             p = line.split()
             if len(p) >= 17 and p[2] in CLASSES:
-                gt.setdefault(int(p[0]), []).append((p[2], [float(x) for x in p[6:10]], float(p[15])))
+                gt.setdefault(int(p[0]), []).append((p[2], [float(x) for x in p[6:10]], float(p[15]), float(p[16])))
     return gt
 
 
 def depth_errors(added, gt):
-    """{(frame, idx_2d): (class, |dz|)} for the added cuboids that hit a GT box of their class (2D IoU >= 0.5)."""
+    """{(frame, idx_2d): (class, |dz|, yaw error modulo pi)} for the added cuboids that hit a GT box of their
+    class (2D IoU >= 0.5)."""
     out = {}
-    for fr, j, c, b2, z in added:
+    for fr, j, c, b2, z, ry in added:
         best = max(((iou2d(b2, g[1]), g) for g in gt.get(fr, []) if g[0] == c), default=(0.0, None))
         if best[0] >= 0.5:
-            out[(fr, j)] = (c, abs(z - best[1][2]))
+            dy = abs((ry - best[1][3] + np.pi / 2) % np.pi - np.pi / 2)
+            out[(fr, j)] = (c, abs(z - best[1][2]), float(np.degrees(dy)))
     return out
 
 
@@ -177,10 +179,10 @@ def score_set(data, set_name, rung_dir):
     for s in seqs:
         added = added_boxes(rung_dir, s, keep[s])
         errs = depth_errors(added, gt_boxes(root, s))
-        for fr, j, c, _, _ in added:
+        for fr, j, c, _, _, _ in added:
             out["added"][c] = out["added"].get(c, 0) + 1
-        for (fr, j), (c, e) in errs.items():
-            out["depth"][f"{s}/{fr}/{j}"] = (c, e)
+        for (fr, j), v in errs.items():
+            out["depth"][f"{s}/{fr}/{j}"] = v
     return out
 
 
@@ -245,19 +247,20 @@ def main():
         fr = res[names[0]][s]["frames"]
         lines.append(f"### {s} ({fr} frames with a scan)\n")
         lines.append("| rung | class | GT mod | 3D mod | BEV mod | CD AP | 3D recall | BEV recall | <=1 m | <=0.5 m "
-                     "| added | hit GT | depth err med / p90 (m) |")
-        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+                     "| added | hit GT | depth err med / p90 (m) | yaw err med (deg) |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
         for c in CLASSES:
             for n in names:
                 r = res[n][s]
                 row = r["classes"][c]
                 if not row["n_gt"]:
                     continue
-                de = [e for cc, e in r["depth"].values() if cc == c]
+                de = [v[1] for v in r["depth"].values() if v[0] == c]
+                ye = [v[2] for v in r["depth"].values() if v[0] == c]
                 lines.append(f"| {n} | {c} | {row['n_gt']} | {fmt(row['3d_mod'])} | {fmt(row['bev_mod'])} | "
                              f"{fmt(row['cd'])} | {fmt(row['3d_recall'])} | {fmt(row['bev_recall'])} | "
                              f"{fmt(row['r1m'])} | {fmt(row['r05m'])} | {r['added'].get(c, 0)} | {len(de)} | "
-                             f"{fmt(pct(de, 50))} / {fmt(pct(de, 90))} |")
+                             f"{fmt(pct(de, 50))} / {fmt(pct(de, 90))} | {fmt(pct(ye, 50), 1)} |")
         lines.append("")
     if "add-no-sweep" in names:
         lines.append("### Depth error of the same added cuboids before (add-no-sweep) and after each rung's sweep\n")
@@ -271,7 +274,7 @@ def main():
                 for s in sets:
                     d0, d1 = res["add-no-sweep"][s]["depth"], res[n][s]["depth"]
                     for k in d1:
-                        if k in d0 and d1[k][0] == c:
+                        if k in d0 and d1[k][0] == c:  # (class, depth error, yaw error)
                             b.append(d0[k][1])
                             t.append(d1[k][1])
                 if b:
