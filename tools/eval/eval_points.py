@@ -80,18 +80,11 @@ def iou2d(a, b):
     return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
 
 
-def moderate_mask(g, cls):
-    """GT of class cls that counts at moderate difficulty (KITTI: height >= 25 px, occlusion <= 1,
-    truncation <= 0.3)."""
-    h = g.box2d[:, 3] - g.box2d[:, 1]
-    tr = np.array([{0.0: 0.0, 1.0: 0.3, 2.0: 0.5}.get(t, t) for t in g.trunc.tolist()]) if len(g) else np.zeros(0)
-    return (g.type == cls.lower()) & (g.occ <= 1) & (tr <= 0.3) & (h >= 25.0)
-
-
-def centre_recall(g, d, cls, dist):
-    """Share of moderate GT of cls with a detection of cls within dist (BEV, one-to-one, nearest first)."""
-    gm = moderate_mask(g, cls)
-    gg, dd = g.subset(gm), d.subset(d.type == cls.lower())
+def centre_recall(cd, dist):
+    """Share of the moderate GT of a class (kitti_eval's own difficulty flags) with a detection of the class
+    within dist (BEV, one-to-one, nearest first)."""
+    g_ign, _ = cd.flags("moderate")
+    gg, dd = cd.g.subset(g_ign == 0), cd.d
     hit = 0
     for k in np.unique(gg.key):
         gi = np.flatnonzero(gg.key == k)
@@ -101,15 +94,15 @@ def centre_recall(g, d, cls, dist):
         dm = np.hypot(gg.xyz[gi, 0][:, None] - dd.xyz[di, 0][None, :], gg.xyz[gi, 2][:, None] - dd.xyz[di, 2][None, :])
         used_g, used_d = set(), set()
         for flat in np.argsort(dm, axis=None):
-            a, b = np.unravel_index(flat, dm.shape)
-            if dm[a, b] > dist:
+            i, j = np.unravel_index(flat, dm.shape)
+            if dm[i, j] > dist:
                 break
-            if a in used_g or b in used_d:
+            if i in used_g or j in used_d:
                 continue
-            used_g.add(a)
-            used_d.add(b)
+            used_g.add(i)
+            used_d.add(j)
         hit += len(used_g)
-    return (100.0 * hit / int(gm.sum())) if gm.sum() else None, int(gm.sum())
+    return (100.0 * hit / len(gg)) if len(gg) else None
 
 
 def added_boxes(out_dir, seq, keep):
@@ -149,8 +142,11 @@ def depth_errors(added, gt):
 
 
 def score_set(data, set_name, rung_dir):
-    """Metrics of one set in one rung's output folder."""
-    det3d, seqs = SETS[set_name]
+    """Metrics of one set (or a list of sets, pooled) in one rung's output folder."""
+    names = [set_name] if isinstance(set_name, str) else list(set_name)
+    seqs = {}
+    for n in names:
+        seqs.update(SETS[n][1])
     root = os.path.join(data, "kitti_tracking")
     training = os.path.join(root, "training")
     seqmap = kitti_eval.read_seqmap(root, list(seqs))
@@ -173,8 +169,9 @@ def score_set(data, set_name, rung_dir):
             rec = r[m]["moderate"]["recall"]
             row[f"{m}_recall"] = 100.0 * max(rec) if row["n_gt"] else None
         row["cd"] = r["center_distance"]["mean"]
-        row["r1m"], _ = centre_recall(gt, det, c, 1.0)
-        row["r05m"], _ = centre_recall(gt, det, c, 0.5)
+        cd = kitti_eval.ClassData(c, gt, det, kitti_eval.Protocol())
+        row["r1m"] = centre_recall(cd, 1.0)
+        row["r05m"] = centre_recall(cd, 0.5)
         out["classes"][c] = row
     for s in seqs:
         added = added_boxes(rung_dir, s, keep[s])
@@ -184,6 +181,15 @@ def score_set(data, set_name, rung_dir):
         for (fr, j), v in errs.items():
             out["depth"][f"{s}/{fr}/{j}"] = v
     return out
+
+
+def set_score(r):
+    vals = []
+    for c in CLASSES:
+        row = r["classes"][c]
+        if row["n_gt"] and None not in (row["3d_mod"], row["bev_mod"], row["cd"]):
+            vals.append((row["3d_mod"] + row["bev_mod"] + row["cd"]) / 3.0)
+    return float(np.mean(vals)) if vals else None
 
 
 def pct(vals, q):
@@ -208,6 +214,10 @@ def main():
     ap.add_argument("--json", help="write every figure to this file")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--list", action="store_true", help="print the rungs and exit")
+    ap.add_argument("--choose", metavar="R1,R2,...",
+                    help="leave-one-set-out choice among these rungs (the first is the reference, it wins ties): "
+                         "per fold the rung with the best pooled score on the other sets, scored on the held-out "
+                         "one; score = mean over the classes with GT of (3D mod + BEV mod + CD AP) / 3")
     a = ap.parse_args()
     rungs = dict(RUNGS)
     for spec in a.rung:
@@ -240,10 +250,11 @@ def main():
             if k % 10 == 0 or k == len(futs):
                 print(f"  {k}/{len(futs)} runs done", flush=True)
     res = {n: {s: score_set(a.data, s, os.path.join(work, n)) for s in sets} for n in names}
+    if len(sets) > 1:
+        for n in names:
+            res[n]["pooled"] = score_set(a.data, sets, os.path.join(work, n))
     lines = []
-    for s in sets + ["pooled"]:
-        if s == "pooled":
-            continue
+    for s in sets + (["pooled"] if len(sets) > 1 else []):
         fr = res[names[0]][s]["frames"]
         lines.append(f"### {s} ({fr} frames with a scan)\n")
         lines.append("| rung | class | GT mod | 3D mod | BEV mod | CD AP | 3D recall | BEV recall | <=1 m | <=0.5 m "
@@ -280,6 +291,19 @@ def main():
                 if b:
                     lines.append(f"| {n} | {c} | {len(b)} | {fmt(pct(b, 50))} / {fmt(pct(b, 90))} | "
                                  f"{fmt(pct(t, 50))} / {fmt(pct(t, 90))} |")
+        lines.append("")
+    if a.choose:
+        cands = a.choose.split(",")
+        lines.append("### Leave-one-set-out choice (score: mean over classes of (3D mod + BEV mod + CD AP) / 3)\n")
+        lines.append("| held out | chosen on the others | held-out score | reference's | gain |")
+        lines.append("|---|---|---:|---:|---:|")
+        for held in sets:
+            train = [s for s in sets if s != held]
+            tr = {n: set_score(score_set(a.data, train, os.path.join(work, n))) for n in cands}
+            best = max(cands, key=lambda n: (tr[n] if tr[n] is not None else -1, -cands.index(n)))
+            hs, hr = set_score(res[best][held]), set_score(res[cands[0]][held])
+            lines.append(f"| {held} | {best} | {fmt(hs)} | {fmt(hr)} | "
+                         f"{fmt(None if hs is None or hr is None else hs - hr)} |")
         lines.append("")
     text = "\n".join(lines)
     print(text)
