@@ -3,6 +3,7 @@
 #include "good_test.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "good/good_geometry.h"
@@ -103,12 +104,90 @@ static void test_kitti_io_detection_files(void **state)
     assert_int_equal(l.n, 0);
 }
 
+/* The object layout's files: a KITTI object result file (CR LF, a bad line, a non-builtin type) and an
+ * F-PointNet 2D list (frame from the image name, class ids 1-3 only). */
+static void test_kitti_io_object_files(void **state)
+{
+    FILE *f = fopen("test_kitti_io_obj.txt", "w");
+    kitti_det_list_t l = {0};
+    size_t bad = 0;
+    (void)state;
+    assert_non_null(f);
+    fputs("Car -1 -1 0 26.5 185.7 223.1 243.0 1.42 1.64 4.22 -12.75 1.54 19.58 -0.37 106.5\r\n"
+          "Car -1 -1 0 26.5 185.7 223.1 243.0 1.42 1.64 4.22 -12.75 1.54 19.58 -0.37\r\n" /* no score */
+          "\r\n"
+          "Van 0 0 0 1 2 3 4 1.9 1.8 5.0 1 1.5 30 0.1 0.5\n", f);
+    fclose(f);
+    assert_int_equal(kitti_read_object_result("test_kitti_io_obj.txt", 21, &l, &bad), 0);
+    assert_int_equal(l.n, 2);
+    assert_int_equal(bad, 1);
+    assert_int_equal(l.d[0].frame, 21);
+    assert_int_equal(l.d[0].class_id, GOOD_CLASS_CAR);
+    good_assert_near_d(l.d[0].score, 106.5, 1e-4);
+    good_assert_near_d(l.d[0].cam.ry, -0.37, 1e-12); /* as written: no correction */
+    good_assert_near_d(l.d[0].cam.z, 19.58, 1e-12);
+    good_assert_near_d(l.d[0].box2d[3], 243.0, 1e-4);
+    assert_int_equal(l.d[1].class_id, -1); /* left to the fuser's drop_3d_class */
+    kitti_det_list_free(&l);
+    assert_int_equal(kitti_read_object_result("no_such_file.txt", 0, &l, &bad), 1);
+    assert_int_equal(l.n, 0);
+
+    f = fopen("test_kitti_io_fpn.txt", "w");
+    assert_non_null(f);
+    fputs("dataset/KITTI/object/training/image_2/000005.png 1 0.97717 329 179 359 239\n"
+          "dataset/KITTI/object/training/image_2/001545.png 2 0.5 10 20 30 40\r\n"
+          "dataset/KITTI/object/training/image_2/000006.png 3 0.25 1 2 3 4\n"
+          "dataset/KITTI/object/training/image_2/000006.png 4 0.25 1 2 3 4\n"   /* class 4 */
+          "dataset/KITTI/object/training/image_2/000006.png 2.5 0.25 1 2 3 4\n" /* not an integer */
+          "dataset/KITTI/object/training/image_2/x.png 2 0.25 1 2 3 4\n"        /* no frame number */
+          "dataset/KITTI/object/training/image_2/000006.png 2 0.25 1 2 3\n", f); /* 6 columns */
+    fclose(f);
+    bad = 0;
+    assert_int_equal(kitti_read_fpointnet("test_kitti_io_fpn.txt", &l, &bad), 0);
+    assert_int_equal(l.n, 3);
+    assert_int_equal(bad, 4);
+    assert_int_equal(l.d[0].frame, 5);
+    assert_int_equal(l.d[0].class_id, GOOD_CLASS_PEDESTRIAN);
+    good_assert_near_d(l.d[0].score, 0.97717, 1e-6);
+    good_assert_near_d(l.d[0].box2d[2], 359.0, 1e-6);
+    assert_int_equal(l.d[1].frame, 1545);
+    assert_int_equal(l.d[1].class_id, GOOD_CLASS_CAR);
+    assert_int_equal(l.d[2].class_id, GOOD_CLASS_CYCLIST);
+    kitti_det_list_free(&l);
+}
+
+/* --frames: the built-in split, an id list, and the refused lists */
+static void test_kitti_io_object_frames(void **state)
+{
+    int *ids = NULL;
+    (void)state;
+    assert_int_equal(kitti_object_frames("no_such_root", "val", &ids), 8);
+    assert_int_equal(ids[0], 5);
+    assert_int_equal(ids[7], 1545);
+    free(ids);
+    assert_int_equal(kitti_object_frames("no_such_root", "train", &ids), 12);
+    free(ids);
+    assert_int_equal(kitti_object_frames("no_such_root", "21,000005,7", &ids), 3);
+    assert_int_equal(ids[0], 21);
+    assert_int_equal(ids[1], 5);
+    assert_int_equal(ids[2], 7);
+    free(ids);
+    assert_int_equal(kitti_object_frames("no_such_root", "5,5", &ids), -1);
+    assert_null(ids);
+    assert_int_equal(kitti_object_frames("no_such_root", "5,", &ids), -1);
+    assert_int_equal(kitti_object_frames("no_such_root", "1234567", &ids), -1);
+    assert_int_equal(kitti_object_frames("no_such_root", "vals", &ids), -1);
+    assert_int_equal(kitti_object_frames("no_such_root", "all", &ids), -1); /* no calib folder */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kitti_io_known_conversion),
         cmocka_unit_test(test_kitti_io_round_trip),
         cmocka_unit_test(test_kitti_io_detection_files),
+        cmocka_unit_test(test_kitti_io_object_files),
+        cmocka_unit_test(test_kitti_io_object_frames),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

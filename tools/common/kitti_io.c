@@ -1,6 +1,8 @@
 /* SPDX-License-Identifier: MIT */
+#define _POSIX_C_SOURCE 200809L /* opendir (kitti_object_frames) */
 #include "kitti_io.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -243,6 +245,283 @@ int kitti_read_dets(const char *path, const char *fmt, int16_t class_id, kitti_d
     return 0;
 }
 
+/* Splits a line at spaces, tabs, CR and LF (in place): the number of tokens, up to max + 1 (more than max). */
+static int split_ws(char *line, char **tok, int max)
+{
+    int n = 0;
+    char *p = line;
+    for (;;) {
+        while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') {
+            p++;
+        }
+        if (*p == '\0') {
+            return n;
+        }
+        if (n == max) {
+            return max + 1;
+        }
+        tok[n++] = p;
+        while (*p != '\0' && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n') {
+            p++;
+        }
+        if (*p != '\0') {
+            *p++ = '\0';
+        }
+    }
+}
+
+/* tok[0..n) as finite doubles, 0 or -1 */
+static int parse_numbers(char *const *tok, int n, double *v)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        char *end;
+        v[i] = strtod(tok[i], &end);
+        if (end == tok[i] || *end != '\0' || !isfinite(v[i])) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int kitti_read_object_result(const char *path, int frame, kitti_det_list_t *out, size_t *n_bad)
+{
+    FILE *f = fopen(path, "r");
+    char line[4096];
+    if (f == NULL) {
+        return 1;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        char *tok[17];
+        double v[15];
+        kitti_det_t d;
+        const int n = split_ws(line, tok, 16);
+        if (n == 0) {
+            continue;
+        }
+        if (n != 16 || parse_numbers(tok + 1, 15, v) != 0) {
+            (*n_bad)++;
+            continue;
+        }
+        memset(&d, 0, sizeof d);
+        d.frame = frame;
+        d.class_id = (int16_t)kitti_class_id(tok[0]);
+        /* v: truncated occluded alpha x1 y1 x2 y2 h w l x y z rotation_y score */
+        d.box2d[0] = (float)v[3];
+        d.box2d[1] = (float)v[4];
+        d.box2d[2] = (float)v[5];
+        d.box2d[3] = (float)v[6];
+        d.cam.h = v[7];
+        d.cam.w = v[8];
+        d.cam.l = v[9];
+        d.cam.x = v[10];
+        d.cam.y = v[11];
+        d.cam.z = v[12];
+        d.cam.ry = v[13];
+        d.score = (float)v[14];
+        if (push(out, &d) != 0) {
+            fclose(f);
+            return -1;
+        }
+    }
+    fclose(f);
+    return 0;
+}
+
+/* The frame number of an image path: the digits of its file name before the extension, or -1. */
+static int frame_of_image(const char *path)
+{
+    const char *b = strrchr(path, '/');
+    long v = 0;
+    int nd = 0;
+    b = b != NULL ? b + 1 : path;
+    for (; *b >= '0' && *b <= '9' && nd < 7; b++, nd++) {
+        v = 10 * v + (*b - '0');
+    }
+    return (nd == 0 || nd > 6 || (*b != '.' && *b != '\0')) ? -1 : (int)v;
+}
+
+int kitti_read_fpointnet(const char *path, kitti_det_list_t *out, size_t *n_bad)
+{
+    FILE *f = fopen(path, "r");
+    char line[4096];
+    if (f == NULL) {
+        return 1;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        char *tok[8], *end = NULL;
+        double v[5];
+        kitti_det_t d;
+        const int n = split_ws(line, tok, 7);
+        long t = 0;
+        if (n == 0) {
+            continue;
+        }
+        if (n == 7) {
+            t = strtol(tok[1], &end, 10);
+        }
+        memset(&d, 0, sizeof d);
+        if (n != 7 || *end != '\0' || t < 1 || t > 3 || parse_numbers(tok + 2, 5, v) != 0 ||
+            (d.frame = frame_of_image(tok[0])) < 0) {
+            (*n_bad)++; /* class 1 Pedestrian, 2 Car, 3 Cyclist only */
+            continue;
+        }
+        d.class_id = (int16_t)(t == 1 ? GOOD_CLASS_PEDESTRIAN : t == 2 ? GOOD_CLASS_CAR : GOOD_CLASS_CYCLIST);
+        d.score = (float)v[0];
+        d.box2d[0] = (float)v[1];
+        d.box2d[1] = (float)v[2];
+        d.box2d[2] = (float)v[3];
+        d.box2d[3] = (float)v[4];
+        if (push(out, &d) != 0) {
+            fclose(f);
+            return -1;
+        }
+    }
+    fclose(f);
+    return 0;
+}
+
+/* The split of ../shared/data/kitti_object (its README) where ROOT/ImageSets/ has no list */
+static const int k_object_val[] = {5, 6, 19, 20, 21, 24, 28, 1545};
+static const int k_object_train[] = {3, 10, 11, 13, 14, 16, 18, 22, 26, 29, 142, 217};
+
+/* a frame id: 1 to 6 decimal digits, the whole of [s, e) */
+static int parse_frame_id(const char *s, const char *e)
+{
+    long v = 0;
+    const char *p;
+    if (e <= s || e - s > 6) {
+        return -1;
+    }
+    for (p = s; p < e; p++) {
+        if (*p < '0' || *p > '9') {
+            return -1;
+        }
+        v = 10 * v + (*p - '0');
+    }
+    return (int)v;
+}
+
+static int push_id(int **ids, size_t *n, size_t *cap, int id)
+{
+    if (*n == *cap) {
+        const size_t nc = *cap != 0u ? 2u * *cap : 64u;
+        int *p = realloc(*ids, nc * sizeof *p);
+        if (p == NULL) {
+            return -1;
+        }
+        *ids = p;
+        *cap = nc;
+    }
+    (*ids)[(*n)++] = id;
+    return 0;
+}
+
+static int by_int(const void *a, const void *b)
+{
+    const int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+long kitti_object_frames(const char *root, const char *spec, int **ids)
+{
+    char path[4096];
+    size_t n = 0, cap = 0, i, j;
+    int is_val = strcmp(spec, "val") == 0, is_train = strcmp(spec, "train") == 0;
+    *ids = NULL;
+    if (is_val || is_train) {
+        FILE *f;
+        (void)snprintf(path, sizeof path, "%s/ImageSets/%s.txt", root, spec);
+        f = fopen(path, "r");
+        if (f != NULL) { /* the usual KITTI split file: one id a line */
+            char line[256];
+            while (fgets(line, sizeof line, f) != NULL) {
+                char *tok[2] = {NULL, NULL};
+                const int nt = split_ws(line, tok, 1);
+                const int id = nt == 1 ? parse_frame_id(tok[0], tok[0] + strlen(tok[0])) : -1;
+                if (nt == 0) {
+                    continue;
+                }
+                if (id < 0 || push_id(ids, &n, &cap, id) != 0) {
+                    fprintf(stderr, "%s: not a list of frame ids (one a line)\n", path);
+                    fclose(f);
+                    free(*ids);
+                    *ids = NULL;
+                    return -1;
+                }
+            }
+            fclose(f);
+        } else {
+            const int *l = is_val ? k_object_val : k_object_train;
+            const size_t nl = is_val ? sizeof k_object_val / sizeof k_object_val[0]
+                                     : sizeof k_object_train / sizeof k_object_train[0];
+            for (i = 0; i < nl; i++) {
+                if (push_id(ids, &n, &cap, l[i]) != 0) {
+                    free(*ids);
+                    *ids = NULL;
+                    return -1;
+                }
+            }
+        }
+    } else if (strcmp(spec, "all") == 0) { /* every frame with a calibration */
+        DIR *d;
+        const struct dirent *e;
+        (void)snprintf(path, sizeof path, "%s/training/calib", root);
+        d = opendir(path);
+        if (d == NULL) {
+            perror(path);
+            return -1;
+        }
+        while ((e = readdir(d)) != NULL) {
+            const size_t len = strlen(e->d_name);
+            const int id = len == 10u && strcmp(e->d_name + 6, ".txt") == 0 ? parse_frame_id(e->d_name, e->d_name + 6)
+                                                                          : -1;
+            if (id >= 0 && push_id(ids, &n, &cap, id) != 0) {
+                closedir(d);
+                free(*ids);
+                *ids = NULL;
+                return -1;
+            }
+        }
+        closedir(d);
+        qsort(*ids, n, sizeof **ids, by_int);
+    } else { /* ID[,ID...] */
+        const char *p = spec;
+        for (;;) {
+            const char *c = strchr(p, ',');
+            const char *e = c != NULL ? c : p + strlen(p);
+            const int id = parse_frame_id(p, e);
+            if (id < 0 || push_id(ids, &n, &cap, id) != 0) {
+                fprintf(stderr, "--frames: '%s' is not val, train, all or a list of frame ids (ID[,ID...])\n", spec);
+                free(*ids);
+                *ids = NULL;
+                return -1;
+            }
+            if (c == NULL) {
+                break;
+            }
+            p = c + 1;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < i; j++) {
+            if ((*ids)[j] == (*ids)[i]) {
+                fprintf(stderr, "--frames %s: frame %06d twice\n", spec, (*ids)[i]);
+                free(*ids);
+                *ids = NULL;
+                return -1;
+            }
+        }
+    }
+    if (n == 0u) {
+        fprintf(stderr, "--frames %s: no frame\n", spec);
+        free(*ids);
+        *ids = NULL;
+        return -1;
+    }
+    return (long)n;
+}
+
 static const char *const k_names[GOOD_CLASS_COUNT_BUILTIN] = {"Car", "Pedestrian", "Cyclist"};
 
 int kitti_class_id(const char *name)
@@ -469,26 +748,51 @@ void kitti_write_objects_header(FILE *objects)
           "(one line per result line, same order)\n", objects);
 }
 
-void kitti_write_object(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
-                        const float M_img_lidar[12], float w, float h, const good_object_t *o)
+/* The camera box, its image rectangle (zero when outside) and alpha of one fused object. */
+static void object_cam(const kitti_calib_t *kc, const float M_img_lidar[12], float w, float h, const good_object_t *o,
+                       kitti_cam_box_t *cb, good_box2d_t *r, double *alpha)
+{
+    uint32_t fl = 0;
+    kitti_lidar_to_cam(kc, &o->box, cb);
+    if (good_project_box3d(M_img_lidar, 0.1f, &o->box, w, h, r, &fl) < 0 || !(fl & GOOD_PROJ_IN_IMAGE)) {
+        r->u_min = r->v_min = r->u_max = r->v_max = 0.0f; /* outside the image */
+    }
+    *alpha = good_wrap_pi_d(cb->ry - atan2(cb->x, cb->z));
+}
+
+static void write_provenance(FILE *objects, long long frame, const good_object_t *o)
 {
     static const char *const prov[4] = {"refined", "kept", "added", "tracked"};
-    kitti_cam_box_t cb;
-    good_box2d_t r;
-    uint32_t fl = 0;
-    double alpha;
-    kitti_lidar_to_cam(kc, &o->box, &cb);
-    if (good_project_box3d(M_img_lidar, 0.1f, &o->box, w, h, &r, &fl) < 0 || !(fl & GOOD_PROJ_IN_IMAGE)) {
-        r.u_min = r.v_min = r.u_max = r.v_max = 0.0f; /* outside the image */
-    }
-    alpha = good_wrap_pi_d(cb.ry - atan2(cb.x, cb.z));
-    fprintf(out, "%lld %ld %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n", frame,
-            o->track_id != 0 ? (long)o->track_id : -1L, kitti_class_name(o->box.class_id), alpha, (double)r.u_min,
-            (double)r.v_min, (double)r.u_max, (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry,
-            (double)o->box.score);
     if (objects != NULL) {
         fprintf(objects, "%lld %s %d %d %d %.6f %.6f %.6f %u\n", frame, prov[o->provenance & 3u], o->camera,
                 o->idx_3d, o->idx_2d, (double)o->score_3d, (double)o->score_2d, (double)o->match_conf,
                 o->refine_status);
     }
+}
+
+void kitti_write_object(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
+                        const float M_img_lidar[12], float w, float h, const good_object_t *o)
+{
+    kitti_cam_box_t cb;
+    good_box2d_t r;
+    double alpha;
+    object_cam(kc, M_img_lidar, w, h, o, &cb, &r, &alpha);
+    fprintf(out, "%lld %ld %s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n", frame,
+            o->track_id != 0 ? (long)o->track_id : -1L, kitti_class_name(o->box.class_id), alpha, (double)r.u_min,
+            (double)r.v_min, (double)r.u_max, (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry,
+            (double)o->box.score);
+    write_provenance(objects, frame, o);
+}
+
+void kitti_write_object_result(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
+                               const float M_img_lidar[12], float w, float h, const good_object_t *o)
+{
+    kitti_cam_box_t cb;
+    good_box2d_t r;
+    double alpha;
+    object_cam(kc, M_img_lidar, w, h, o, &cb, &r, &alpha);
+    fprintf(out, "%s -1 -1 %.6f %.4f %.4f %.4f %.4f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.9g\n",
+            kitti_class_name(o->box.class_id), alpha, (double)r.u_min, (double)r.v_min, (double)r.u_max,
+            (double)r.v_max, cb.h, cb.w, cb.l, cb.x, cb.y, cb.z, cb.ry, (double)o->box.score);
+    write_provenance(objects, frame, o);
 }

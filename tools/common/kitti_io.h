@@ -51,6 +51,26 @@ int kitti_read_calib(const char *path, kitti_calib_t *c);
 int kitti_read_dets(const char *path, const char *fmt, int16_t class_id, kitti_det_list_t *out, size_t *n_bad);
 void kitti_det_list_free(kitti_det_list_t *l);
 
+/* Appends the boxes of one KITTI *object* result file (one frame a file: type truncated occluded alpha
+ * x1 y1 x2 y2 h w l x y z rotation_y score, 16 columns, LF or CR LF) as detections of `frame`, the raw
+ * score and rotation_y as written (Point-GNN's files agree with the GT only modulo pi; no correction:
+ * 3D and 2D IoU do not see it). A type other than Car, Pedestrian, Cyclist gets class_id -1 (the fuser
+ * drops it as drop_3d_class). Missing file: appends nothing, returns 1; a malformed line (not 16 columns,
+ * a number that is not finite) is skipped and counted in *n_bad. Returns 0, 1, or -1 (no memory). */
+int kitti_read_object_result(const char *path, int frame, kitti_det_list_t *out, size_t *n_bad);
+
+/* Appends the 2D boxes of a Frustum-PointNets RGB detection file (image_path class_id score x1 y1 x2 y2;
+ * class 1 Pedestrian, 2 Car, 3 Cyclist; the frame is the number in the image's file name, 000005.png -> 5).
+ * Returns and counts as kitti_read_object_result (another class id is a malformed line). */
+int kitti_read_fpointnet(const char *path, kitti_det_list_t *out, size_t *n_bad);
+
+/* The frames of a KITTI object layout for --frames SPEC: "val" or "train" (ROOT/ImageSets/SPEC.txt, one id
+ * a line, where it exists; else the split of ../shared/data/kitti_object, its README), "all" (every
+ * ROOT/training/calib/NNNNNN.txt, ascending) or "ID[,ID...]" (1-6 digits each, in the given order).
+ * Writes a malloc'd array (free it) and returns the number of frames, or -1 (an empty or bad list, a frame
+ * twice: message on stderr). */
+long kitti_object_frames(const char *root, const char *spec, int **ids);
+
 /* Camera-frame KITTI box <-> good box in the LiDAR frame (geometric centre, yaw about +z). */
 void kitti_cam_to_lidar(const kitti_calib_t *c, const kitti_cam_box_t *k, good_box3d_t *b);
 void kitti_lidar_to_cam(const kitti_calib_t *c, const good_box3d_t *b, kitti_cam_box_t *k);
@@ -82,6 +102,12 @@ void kitti_write_objects_header(FILE *objects);
  * 9 significant digits) and, when objects != NULL, its provenance line. */
 void kitti_write_object(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
                         const float M_img_lidar[12], float w, float h, const good_object_t *o);
+
+/* The same object as a KITTI *object* result line (type truncated occluded alpha x1 y1 x2 y2 h w l x y z
+ * rotation_y score: no frame or track column, truncated and occluded -1 as in the official submissions)
+ * and, when objects != NULL, its provenance line with `frame` in the frame column. */
+void kitti_write_object_result(FILE *out, FILE *objects, long long frame, const kitti_calib_t *kc,
+                               const float M_img_lidar[12], float w, float h, const good_object_t *o);
 
 /* Reads the width and height of a PNG (0 on success). */
 int kitti_png_size(const char *path, int *w, int *h);
