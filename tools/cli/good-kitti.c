@@ -1,22 +1,31 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * good-kitti: the fusion over one KITTI tracking sequence (stable command line).
+ * good-kitti: the fusion over one KITTI tracking sequence (stable command line), or over a list of
+ * KITTI object frames (--layout object).
  *
  *   good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE
  *              [--no-kod] [--no-refine] [--no-add] [--no-track] [--baseline]
  *              [--matching one-sided|mutual] [extensions, see usage()]
+ *   good-kitti --layout object --root DIR --frames val|train|all|ID[,ID...] --det3d pointgnn|none
+ *              --det2d fpointnet --out DIR [--image-size WxH] [the same stage switches and extensions]
  *
  * Reads the ../shared/data/kitti_tracking layout, converts the camera-frame
  * detections to the LiDAR frame, runs good_fuser_step per frame and writes
  * the KITTI tracking result format with a score column (camera coordinates
  * as label_02). Counters of the whole sequence go to stderr (or --stats).
+ * The object layout (../shared/data/kitti_object) has one calibration per frame and no sequence: each
+ * frame gets a fuser of its own (initialised with its calibration, so nothing carries over), no tracker,
+ * and its own DIR/NNNNNN.txt in the KITTI object result format; --stats adds one line per frame.
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#include <sys/stat.h>
 
 #include "good/good.h"
 #include "good/good_fuser.h"
@@ -28,7 +37,14 @@
 
 static void usage(void)
 {
-    fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n", stderr);
+    fputs("usage: good-kitti --root DIR --seq SEQ --det3d pointrcnn|pointgnn --det2d rrc --out FILE\n"
+          "       good-kitti --layout object --root DIR --frames val|train|all|ID[,ID...] --det3d pointgnn|none\n"
+          "                  --det2d fpointnet --out DIR [--image-size WxH]\n"
+          "  --layout tracking|object  (default tracking). object: KITTI object frames, each independent (a fuser\n"
+          "              per frame, its own calib; no tracker: --no-track implied, --track-* refused), results in\n"
+          "              DIR/NNNNNN.txt (KITTI object format); --image-size: the size of the frames without\n"
+          "              training/image_2/NNNNNN.png (default 1242x375; --stats says which per frame)\n",
+          stderr);
     fuse_cli_usage(stderr);
     can_out_usage(stderr);
     fputs("  calibration drift (the fuser's T_cam_lidar only; conversions and output keep the true one):\n"
@@ -74,6 +90,20 @@ static int calib_delta_arg(double D[12], const char *v, int is_rot)
     return 0;
 }
 
+/* the fuser's calibration: calib with T_cam_lidar' = T_cam_lidar * D (double, from the file's values) */
+static void drift_calib(const kitti_calib_t *kc, const double D[12], good_calib_t *calib_fuser)
+{
+    int r, c;
+    for (r = 0; r < 3; r++) {
+        for (c = 0; c < 4; c++) {
+            const double v = kc->T_cam_lidar[4 * r] * D[c] + kc->T_cam_lidar[4 * r + 1] * D[4 + c] +
+                             kc->T_cam_lidar[4 * r + 2] * D[8 + c] + (c == 3 ? kc->T_cam_lidar[4 * r + 3] : 0.0);
+            if (c < 3) calib_fuser->cam[0].T_cam_lidar.R[3 * r + c] = (float)v;
+            else calib_fuser->cam[0].T_cam_lidar.t[r] = (float)v;
+        }
+    }
+}
+
 typedef struct totals {
     uint64_t v[64];
 } totals_t;
@@ -104,10 +134,283 @@ static void print_stats(FILE *f, const totals_t *t, int frames, double us_total,
     fprintf(f, "step_us_mean %.1f\nstep_us_max %.1f\n", frames ? us_total / frames : 0.0, us_max);
 }
 
+/* One frame of the object layout, for --stats. */
+typedef struct object_frame_info {
+    int id, img_w, img_h;
+    const char *img_from; /* "png", "option" (--image-size) or "default" */
+    const char *scan;     /* "velodyne", "velodyne_reduced" or "none" */
+    const char *det3d_file; /* "ok", "missing" or "none" (--det3d none) */
+    good_fuser_stats_t s;
+} object_frame_info_t;
+
+static void print_frame_stats(FILE *f, const object_frame_info_t *fi)
+{
+    fprintf(f, "frame %06d image %dx%d %s scan %s det3d_file %s", fi->id, fi->img_w, fi->img_h, fi->img_from,
+            fi->scan, fi->det3d_file);
+#define PR(name) fprintf(f, " %s %llu", #name, (unsigned long long)fi->s.name);
+    STAT_FIELDS(PR)
+#undef PR
+    fputc('\n', f);
+}
+
+/* What the object layout takes from the command line besides the shared flags. */
+typedef struct object_args {
+    const char *root, *frames, *det3d, *det2d, *out_dir;
+    int img_w, img_h;     /* for frames without training/image_2/NNNNNN.png */
+    int img_from_option;  /* --image-size was given */
+    const double *calib_D;
+    int calib_drift;
+} object_args_t;
+
+/* The 2D detections of every frame: grouped by frame id, read once. */
+static int load_fpointnet(const char *root, kitti_det_list_t *d2, size_t *n_bad, int *n_missing)
+{
+    static const char *const files[2] = {"rgb_detection_val.txt", "rgb_detection_train.txt"};
+    char path[4096];
+    int k, r;
+    for (k = 0; k < 2; k++) {
+        (void)snprintf(path, sizeof path, "%s/detections/fpointnet_rgb_2d/%s", root, files[k]);
+        if ((r = kitti_read_fpointnet(path, d2, n_bad)) < 0) {
+            fprintf(stderr, "good-kitti: %s: no memory\n", path);
+            return -1;
+        }
+        *n_missing += r == 1;
+    }
+    return 0;
+}
+
+/* --layout object: every frame of the list through a fuser initialised for it; 0, 1 (error) */
+static int run_object(const object_args_t *a, fuse_cli_t *opt, can_out_t *can, good_fuser_t *fuser)
+{
+    static good_object_t fused[GOOD_MAX_OBJECTS];
+    kitti_det_list_t d2 = {0}, d3 = {0};
+    object_frame_info_t *info = NULL;
+    int *ids = NULL;
+    long n_ids, fi;
+    size_t n_bad = 0, ws_bytes, scan_cap = 0, k;
+    float *scan = NULL;
+    void *ws = NULL;
+    int n_scans = 0, n_scans_reduced = 0, n_det2d_missing = 0, n_det3d_missing = 0, n_png = 0, n_opt = 0, rc = 1;
+    FILE *objects = NULL;
+    totals_t tot;
+    double us_total = 0.0, us_max = 0.0;
+    good_status_t st;
+
+    memset(&tot, 0, sizeof tot);
+    if ((n_ids = kitti_object_frames(a->root, a->frames, &ids)) < 0) {
+        return 1;
+    }
+    for (fi = 0; fi < n_ids; fi++) { /* every frame needs its calibration: check before writing anything */
+        char path[4096];
+        FILE *f;
+        (void)snprintf(path, sizeof path, "%s/training/calib/%06d.txt", a->root, ids[fi]);
+        if ((f = fopen(path, "r")) == NULL) {
+            fprintf(stderr, "good-kitti: frame %06d has no calibration: %s: %s\n", ids[fi], path, strerror(errno));
+            goto done;
+        }
+        fclose(f);
+    }
+    info = calloc((size_t)n_ids, sizeof *info);
+    if (info == NULL || load_fpointnet(a->root, &d2, &n_bad, &n_det2d_missing) != 0) {
+        goto done;
+    }
+    ws_bytes = good_fuser_workspace_bytes(&opt->cfg);
+    if (ws_bytes == 0u || posix_memalign(&ws, 16, ws_bytes) != 0) {
+        ws = NULL;
+        fprintf(stderr, "good-kitti: workspace of %zu bytes: no memory\n", ws_bytes);
+        goto done;
+    }
+    if (mkdir(a->out_dir, 0777) != 0 && errno != EEXIST) {
+        perror(a->out_dir);
+        goto done;
+    }
+    if (can_out_open(can) < 0) {
+        goto done;
+    }
+    if (opt->objects_path != NULL) {
+        if ((objects = fopen(opt->objects_path, "w")) == NULL) {
+            perror(opt->objects_path);
+            goto done;
+        }
+        kitti_write_objects_header(objects);
+    }
+    for (fi = 0; fi < n_ids; fi++) {
+        object_frame_info_t *inf = &info[fi];
+        const int id = ids[fi];
+        char path[4096];
+        kitti_calib_t kc;
+        good_calib_t calib, calib_fuser;
+        float M_img_lidar[12];
+        good_box3d_t *b3 = NULL;
+        good_box2d_t *b2 = NULL;
+        size_t n3 = 0, n2 = 0, no;
+        good_frame_t fr;
+        good_fuser_track_result_t res;
+        FILE *out;
+        int64_t t0, t1;
+
+        inf->id = id;
+        (void)snprintf(path, sizeof path, "%s/training/calib/%06d.txt", a->root, id);
+        if (kitti_read_calib(path, &kc) != 0) {
+            goto done;
+        }
+        (void)snprintf(path, sizeof path, "%s/training/image_2/%06d.png", a->root, id);
+        if (kitti_png_size(path, &inf->img_w, &inf->img_h) == 0) {
+            inf->img_from = "png";
+            n_png++;
+        } else {
+            inf->img_w = a->img_w;
+            inf->img_h = a->img_h;
+            inf->img_from = a->img_from_option ? "option" : "default";
+            n_opt += a->img_from_option;
+        }
+        memset(&calib, 0, sizeof calib);
+        calib.n_cameras = 1;
+        kitti_camera(&kc, (float)inf->img_w, (float)inf->img_h,
+                     (1u << GOOD_CLASS_CAR) | (1u << GOOD_CLASS_PEDESTRIAN) | (1u << GOOD_CLASS_CYCLIST), &calib.cam[0]);
+        good_camera_matrix(&calib.cam[0], M_img_lidar); /* the output's 2D boxes: the true calibration */
+        calib_fuser = calib;
+        if (a->calib_drift) {
+            drift_calib(&kc, a->calib_D, &calib_fuser);
+        }
+        /* this frame's detections: 3D from its own file, 2D from the lists read at start-up */
+        d3.n = 0;
+        if (strcmp(a->det3d, "none") == 0) {
+            inf->det3d_file = "none";
+        } else {
+            int r;
+            (void)snprintf(path, sizeof path, "%s/detections/pointgnn_car_val/%06d.txt", a->root, id);
+            if ((r = kitti_read_object_result(path, id, &d3, &n_bad)) < 0) {
+                fprintf(stderr, "good-kitti: %s: no memory\n", path);
+                goto done;
+            }
+            inf->det3d_file = r == 1 ? "missing" : "ok";
+            n_det3d_missing += r == 1;
+        }
+        b3 = calloc(d3.n + 1u, sizeof *b3);
+        b2 = calloc(d2.n + 1u, sizeof *b2);
+        if (b3 == NULL || b2 == NULL) {
+            free(b3);
+            free(b2);
+            goto done;
+        }
+        for (k = 0; k < d3.n; k++) {
+            kitti_cam_to_lidar(&kc, &d3.d[k].cam, &b3[n3]);
+            b3[n3].score = d3.d[k].score;
+            b3[n3].class_id = d3.d[k].class_id;
+            n3++;
+        }
+        for (k = 0; k < d2.n; k++) { /* in file order */
+            if (d2.d[k].frame == id) {
+                good_box2d_t *b = &b2[n2++];
+                b->u_min = d2.d[k].box2d[0];
+                b->v_min = d2.d[k].box2d[1];
+                b->u_max = d2.d[k].box2d[2];
+                b->v_max = d2.d[k].box2d[3];
+                b->score = d2.d[k].score;
+                b->class_id = d2.d[k].class_id;
+            }
+        }
+        memset(&fr, 0, sizeof fr);
+        fr.t_us = (int64_t)fi * 100000; /* the list's order at 10 Hz: only the CAN output sees it */
+        fr.boxes3d = b3;
+        fr.n_boxes3d = n3;
+        fr.cam[0].boxes = b2;
+        fr.cam[0].n_boxes = n2;
+        fr.cam[0].present = true;
+        { /* training/velodyne/NNNNNN.bin, else velodyne_reduced/ */
+            const char *kind = kitti_scan_path(a->root, NULL, id, path, sizeof path);
+            const long np = kind != NULL ? kitti_read_scan(path, &scan, &scan_cap) : -1;
+            inf->scan = "none";
+            if (np >= 0) {
+                fr.points = scan;
+                fr.n_points = (size_t)np;
+                inf->scan = kind;
+                n_scans++;
+                n_scans_reduced += kind[8] != '\0'; /* "velodyne_reduced" */
+            }
+        }
+        /* a fuser of the frame's own: its calibration, and no state of the frame before */
+        if ((st = good_fuser_init(fuser, &opt->cfg, &calib_fuser)) < 0 ||
+            (st = good_fuser_set_workspace(fuser, ws, ws_bytes)) < 0) {
+            fprintf(stderr, "good-kitti: frame %06d: good_fuser_init: %s\n", id, good_status_str(st));
+            free(b3);
+            free(b2);
+            goto done;
+        }
+        t0 = tool_clock_us(NULL);
+        st = good_fuser_track_step(fuser, NULL, &fr, NULL, fused, GOOD_MAX_OBJECTS, NULL, 0, &res, &inf->s, NULL);
+        t1 = tool_clock_us(NULL);
+        good_fuser_deinit(fuser);
+        free(b3);
+        free(b2);
+        if (st < 0) {
+            fprintf(stderr, "good-kitti: frame %06d: %s\n", id, good_status_str(st));
+            goto done;
+        }
+        us_total += (double)(t1 - t0);
+        if ((double)(t1 - t0) > us_max) us_max = (double)(t1 - t0);
+        add_stats(&tot, &inf->s);
+        no = res.n_objs;
+        if (can_out_frame(can, res.objs, no, fr.t_us) < 0) {
+            goto done;
+        }
+        (void)snprintf(path, sizeof path, "%s/%06d.txt", a->out_dir, id);
+        if ((out = fopen(path, "w")) == NULL) { /* an empty file when nothing is left */
+            perror(path);
+            goto done;
+        }
+        for (k = 0; k < no; k++) {
+            kitti_write_object_result(out, objects, id, &kc, M_img_lidar, (float)inf->img_w, (float)inf->img_h,
+                                      &res.objs[k]);
+        }
+        if (fclose(out) != 0) {
+            perror(path);
+            goto done;
+        }
+    }
+    {
+        FILE *sf = opt->stats_path ? fopen(opt->stats_path, "w") : stderr;
+        if (sf == NULL) {
+            perror(opt->stats_path);
+            goto done;
+        }
+        if (!opt->quiet || opt->stats_path) {
+            fprintf(sf, "layout object frames %s det3d %s det2d %s malformed_lines %zu scans %d scans_full %d "
+                        "scans_reduced %d det3d_files_missing %d det2d_files_missing %d images_png %d "
+                        "images_option %d images_default %d\n",
+                    a->frames, a->det3d, a->det2d, n_bad, n_scans, n_scans - n_scans_reduced, n_scans_reduced,
+                    n_det3d_missing, n_det2d_missing, n_png, n_opt, (int)n_ids - n_png - n_opt);
+            print_stats(sf, &tot, (int)n_ids, us_total, us_max);
+            can_out_print_stats(can, sf);
+            for (fi = 0; fi < n_ids; fi++) {
+                print_frame_stats(sf, &info[fi]);
+            }
+        }
+        if (opt->stats_path) fclose(sf);
+    }
+    if (can_out_close(can) < 0) {
+        fprintf(stderr, "good-kitti: closing the CAN output failed\n");
+        goto done;
+    }
+    rc = 0;
+done:
+    if (objects != NULL) {
+        fclose(objects);
+    }
+    kitti_det_list_free(&d2);
+    kitti_det_list_free(&d3);
+    free(info);
+    free(ids);
+    free(scan);
+    free(ws);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path;
-    const char *objects_path;
+    const char *objects_path, *layout = "tracking", *frames_spec = NULL, *image_size = NULL;
     static fuse_cli_t opt; /* the config lives here: the fuser keeps a pointer to it */
     static can_out_t can;  /* --can-log / --can: CAN output of the final objects */
     FILE *objects = NULL;
@@ -134,11 +437,23 @@ int main(int argc, char **argv)
     fuse_cli_init(&opt, argc, argv);
     can_out_init(&can);
     opt.cfg.clock_us = tool_clock_us;
+    for (i = 1; i + 1 < argc; i++) { /* the layout decides which flags are taken */
+        if (strcmp(argv[i], "--layout") == 0) layout = argv[i + 1];
+    }
+    if (strcmp(layout, "tracking") != 0 && strcmp(layout, "object") != 0) {
+        fprintf(stderr, "good-kitti: --layout must be tracking or object\n");
+        return 2;
+    }
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int r = fuse_cli_arg(&opt, argc, argv, &i);
+        int r;
 #define ARG(name) (strcmp(a, name) == 0 && v != NULL && (i++, 1))
+        if (layout[0] == 'o' && strncmp(a, "--track-", 8) == 0) {
+            fprintf(stderr, "good-kitti: %s: the object layout has no tracker (its frames are not a sequence)\n", a);
+            return 2;
+        }
+        r = fuse_cli_arg(&opt, argc, argv, &i);
         if (r > 0) continue;
         if (r < 0) { usage(); return 2; }
         if ((r = can_out_arg(&can, argc, argv, &i)) != 0) {
@@ -146,7 +461,10 @@ int main(int argc, char **argv)
             continue;
         }
         if (ARG("--root")) root = v;
-        else if (ARG("--seq")) seq = v;
+        else if (ARG("--layout")) layout = v;
+        else if (layout[0] == 'o' && ARG("--frames")) frames_spec = v;
+        else if (layout[0] == 'o' && ARG("--image-size")) image_size = v;
+        else if (layout[0] == 't' && ARG("--seq")) seq = v;
         else if (ARG("--det3d")) det3d = v;
         else if (ARG("--det2d")) det2d = v;
         else if (ARG("--out")) out_path = v;
@@ -157,12 +475,53 @@ int main(int argc, char **argv)
             }
             calib_drift = 1;
         }
+        else if ((layout[0] == 'o' && strcmp(a, "--seq") == 0) ||
+                 (layout[0] == 't' && (strcmp(a, "--frames") == 0 || strcmp(a, "--image-size") == 0))) {
+            fprintf(stderr, "good-kitti: %s is an option of the %s layout (--layout %s)\n", a,
+                    a[2] == 's' ? "tracking" : "object", a[2] == 's' ? "tracking" : "object");
+            return 2;
+        }
         else { fprintf(stderr, "good-kitti: unknown or incomplete argument '%s'\n", a); usage(); return 2; }
 #undef ARG
     }
     stats_path = opt.stats_path;
     objects_path = opt.objects_path;
     quiet = opt.quiet;
+    if (layout[0] == 'o') {
+        object_args_t oa;
+        char tail;
+        memset(&oa, 0, sizeof oa);
+        oa.root = root;
+        oa.frames = frames_spec;
+        oa.det3d = det3d;
+        oa.det2d = det2d;
+        oa.out_dir = out_path;
+        oa.img_w = 1242; /* KITTI's usual size where no image is at hand */
+        oa.img_h = 375;
+        oa.calib_D = calib_D;
+        oa.calib_drift = calib_drift;
+        if (!root || !frames_spec || !det3d || !det2d || !out_path) {
+            usage();
+            return 2;
+        }
+        if (strcmp(det3d, "pointgnn") != 0 && strcmp(det3d, "none") != 0) {
+            fprintf(stderr, "good-kitti: --layout object: --det3d must be pointgnn or none\n");
+            return 2;
+        }
+        if (strcmp(det2d, "fpointnet") != 0) {
+            fprintf(stderr, "good-kitti: --layout object: --det2d must be fpointnet\n");
+            return 2;
+        }
+        if (image_size != NULL) {
+            if (sscanf(image_size, "%dx%d%c", &oa.img_w, &oa.img_h, &tail) != 2 || oa.img_w <= 0 || oa.img_h <= 0) {
+                fprintf(stderr, "good-kitti: bad value '%s' for --image-size (WxH, e.g. 1242x375)\n", image_size);
+                return 2;
+            }
+            oa.img_from_option = 1;
+        }
+        opt.track = false; /* the frames are independent */
+        return run_object(&oa, &opt, &can, &fuser);
+    }
     if (!root || !seq || !det3d || !det2d || !out_path) {
         usage();
         return 2;
@@ -186,16 +545,7 @@ int main(int argc, char **argv)
     good_camera_matrix(&calib.cam[0], M_img_lidar); /* the output's 2D boxes: the true calibration */
     calib_fuser = calib;
     if (calib_drift) {
-        /* T_cam_lidar' = T_cam_lidar * D (double, from the file's values): only the fuser sees it */
-        int r, c;
-        for (r = 0; r < 3; r++) {
-            for (c = 0; c < 4; c++) {
-                const double v = kc.T_cam_lidar[4 * r] * calib_D[c] + kc.T_cam_lidar[4 * r + 1] * calib_D[4 + c] +
-                                 kc.T_cam_lidar[4 * r + 2] * calib_D[8 + c] + (c == 3 ? kc.T_cam_lidar[4 * r + 3] : 0.0);
-                if (c < 3) calib_fuser.cam[0].T_cam_lidar.R[3 * r + c] = (float)v;
-                else calib_fuser.cam[0].T_cam_lidar.t[r] = (float)v;
-            }
-        }
+        drift_calib(&kc, calib_D, &calib_fuser); /* only the fuser sees it */
     }
     if ((st = good_fuser_init(&fuser, &opt.cfg, &calib_fuser)) < 0) {
         fprintf(stderr, "good-kitti: good_fuser_init: %s\n", good_status_str(st));
