@@ -835,3 +835,104 @@ def test_empty_missing_and_malformed_result_files(tmp_path):
         f.write(_line(det[0], False))                       # 17 columns: no score
     with pytest.raises(ValueError, match="expected 18 columns"):
         ke.evaluate(root, res, classes=("Car",), warn=lambda m: None)
+
+
+# ------------------------------------------------------------------------------------------------
+# object mode: label_2 / NNNNNN.txt, one frame a file
+# ------------------------------------------------------------------------------------------------
+
+def _object_line(r, with_score):
+    return " ".join(_line(r, with_score).split()[2:]) + "\n"   # drop frame and track id
+
+
+def make_object_dataset(tmp, gt_rows, det_rows, frames, crlf=()):
+    """root/training/{label_2,calib}/NNNNNN.txt (calib empty: only its name counts for --frames all) and
+    res/NNNNNN.txt for each frame id (a result file only where det_rows has a row); frames in crlf get
+    CR LF label files."""
+    root, res = os.path.join(tmp, "obj_root"), os.path.join(tmp, "obj_res")
+    for d in ("label_2", "calib"):
+        os.makedirs(os.path.join(root, "training", d), exist_ok=True)
+    os.makedirs(res, exist_ok=True)
+    for fr in frames:
+        eol = "\r\n" if fr in crlf else "\n"
+        with open(os.path.join(root, "training", "label_2", f"{fr:06d}.txt"), "w", newline="") as f:
+            f.writelines(_object_line(r, False).replace("\n", eol) for r in gt_rows if r["frame"] == fr)
+        open(os.path.join(root, "training", "calib", f"{fr:06d}.txt"), "w").close()
+        rows = [r for r in det_rows if r["frame"] == fr]
+        if rows:
+            with open(os.path.join(res, f"{fr:06d}.txt"), "w") as f:
+                f.writelines(_object_line(r, True) for r in rows)
+    return root, res
+
+
+def test_object_mode_equals_tracking_mode(tmp_path):
+    # the same boxes as one tracking sequence (frame = object id) and as object frames: the same numbers
+    gt = [box(5, x, 20.0) for x in (-12.0, -4.0, 4.0, 12.0)] + [box(21, 0.0, 15.0), box(21, 6.0, 30.0, typ="Van"),
+                                                                 box(1545, 2.0, 25.0, typ="Pedestrian", w=0.6, l=0.8),
+                                                                 dontcare(1545, 500, 150, 600, 250)]
+    det = [box(5, -12.0, 20.0, score=0.9), box(5, 0.0, 40.0, score=0.85), box(5, -4.0, 20.0, score=0.8),
+           box(5, 4.0, 20.0, score=0.3), box(21, 0.2, 15.1, score=0.7), box(21, 6.0, 30.0, score=0.6),
+           box(1545, 2.1, 25.0, typ="Pedestrian", w=0.6, l=0.8, score=0.4),
+           box(1545, 9.0, 45.0, score=0.95, x1=510, x2=590, y1=160)]
+    frames = [5, 21, 1545]
+    root_t, res_t = make_dataset(str(tmp_path), gt, det)
+    root_o, res_o = make_object_dataset(str(tmp_path), gt, det, frames, crlf=(21,))
+    rt = ke.evaluate(root_t, res_t, classes=("Car", "Pedestrian"), warn=lambda m: None)
+    ro = ke.evaluate_object(root_o, res_o, "5,21,1545", classes=("Car", "Pedestrian"), warn=lambda m: None)
+    assert ro["layout"] == "object" and ro["frames"] == 3 and ro["seqs"] == ["000005", "000021", "001545"]
+    for c in ("Car", "Pedestrian"):
+        for m in ("3d", "bev"):
+            for d in ke.DIFFICULTIES:
+                a, b = rt["pooled"][c][m][d], ro["pooled"][c][m][d]
+                assert (a["ap"], a["tp"], a["fp"], a["fn"], a["n_gt"]) == (b["ap"], b["tp"], b["fp"], b["fn"], b["n_gt"])
+        assert rt["pooled"][c]["center_distance"] == ro["pooled"][c]["center_distance"]
+    assert ro["pooled"]["Car"]["3d"]["moderate"]["n_gt"] == 5   # the Van is ignored, the CR LF file read
+
+
+def test_object_mode_truncation_as_labelled(tmp_path):
+    # object labels give the truncated fraction: 0.2 is beyond easy (0.15) and within moderate (0.30)
+    gt = [box(3, 0.0, 20.0, trunc=0.2)]
+    root, res = make_object_dataset(str(tmp_path), gt, [box(3, 0.0, 20.0)], [3])
+    r = ke.evaluate_object(root, res, [3], classes=("Car",), warn=lambda m: None)
+    assert r["pooled"]["Car"]["3d"]["easy"]["n_gt"] == 0
+    assert r["pooled"]["Car"]["3d"]["moderate"]["n_gt"] == 1
+    assert r["protocol"]["trunc_map"] == "as labelled"
+
+
+def test_object_frames_and_missing_results(tmp_path):
+    gt = [box(fr, 0.0, 20.0) for fr in (3, 10, 7)]
+    root, res = make_object_dataset(str(tmp_path), gt, [box(3, 0.0, 20.0)], [3, 7, 10])
+    assert ke.object_frames(root, "all") == [3, 7, 10]
+    assert ke.object_frames(root, "val") == list(ke.OBJECT_SPLITS["val"])   # no ImageSets/: the built-in split
+    os.makedirs(os.path.join(root, "ImageSets"))
+    with open(os.path.join(root, "ImageSets", "val.txt"), "w") as f:
+        f.write("000010\r\n000003\r\n")
+    assert ke.object_frames(root, "val") == [10, 3]
+    assert ke.object_frames(root, "000007,3") == [7, 3]
+    for bad in ("3,3", "x", "1234567", ""):
+        with pytest.raises(ValueError):
+            ke.object_frames(root, bad)
+    warnings = []
+    r = ke.evaluate_object(root, res, "all", classes=("Car",), warn=warnings.append)
+    assert len(warnings) == 2 and "frame 000007 has no detections" in warnings[0]
+    assert r["pooled"]["Car"]["3d"]["moderate"]["tp"][-1] == 1 and r["pooled"]["Car"]["3d"]["moderate"]["fn"][-1] == 2
+    with open(os.path.join(res, "000007.txt"), "w") as f:
+        f.write(_object_line(gt[2], False))                 # 15 columns: no score
+    with pytest.raises(ValueError, match="expected 16 columns"):
+        ke.evaluate_object(root, res, "all", classes=("Car",), warn=lambda m: None)
+
+
+def test_object_mode_cli(tmp_path, capsys):
+    gt = [box(5, 0.0, 20.0), box(6, 3.0, 30.0)]
+    root, res = make_object_dataset(str(tmp_path), gt, gt, [5, 6])
+    js = os.path.join(str(tmp_path), "o.json")
+    assert ke.main(["--object-root", root, "--frames", "5,6", "--results", res, "--json", js, "--per-seq"]) == 0
+    out = capsys.readouterr().out
+    assert "object frames 5,6 (2 frames)" in out and "## Per frame" in out
+    d = json.load(open(js))
+    assert d["source"]["object_root"] == root and set(d["per_seq"]) == {"000005", "000006"}
+    for argv in (["--results", res], ["--root", root, "--object-root", root, "--results", res],
+                 ["--object-root", root, "--det-pointrcnn", res], ["--object-root", root, "--frames", "5,x",
+                                                                   "--results", res]):
+        with pytest.raises(SystemExit):
+            ke.main(argv)

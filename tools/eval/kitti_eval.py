@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """KITTI object-protocol 3D / BEV AP (R40) and nuScenes-style centre-distance AP, computed on the
-KITTI *tracking* labels (label_02) for result files in the KITTI tracking result format.
+KITTI *tracking* labels (label_02) for result files in the KITTI tracking result format, or on the KITTI
+*object* labels (label_2) of a list of frames for result files in the KITTI object result format.
 
     kitti_eval.py --root /work/shared/data/kitti_tracking --results DIR
                   [--seqs 0001,0002] [--classes Car,Pedestrian,Cyclist] [--json OUT.json] [--per-seq]
     kitti_eval.py --root ... --det-pointrcnn /work/shared/data/kitti_tracking/detections/pointrcnn
+    kitti_eval.py --object-root /work/shared/data/kitti_object --frames val|train|all|ID[,ID...] --results DIR
+                  [--classes ...] [--json OUT.json] [--per-seq (= per frame)]
 
 Result files: DIR/SEQ.txt, one line per box, space separated, 18 columns
     frame track_id type truncated occluded alpha x1 y1 x2 y2 h w l x y z rotation_y score
-(rectified camera-0 coordinates, x,y,z = bottom centre, y down). The protocol and its choices are
-described in docs/evaluator.md; the tests are tests/test_kitti_eval.py.
+(rectified camera-0 coordinates, x,y,z = bottom centre, y down); object mode: DIR/NNNNNN.txt, 16 columns
+(no frame, no track_id), against training/label_2/NNNNNN.txt (15 columns; LF or CR LF), the truncation
+as labelled (a fraction). The protocol and its choices are described in docs/evaluator.md; the tests are
+tests/test_kitti_eval.py.
 """
 import argparse
 import json
@@ -42,15 +47,21 @@ DEFAULT_TRUNC_MAP = {0: 0.0, 1: 1.0, 2: 1.0}
 FRAME_STRIDE = 1_000_000               # global frame key = seq_index * FRAME_STRIDE + frame
 
 
+# The split of ../shared/data/kitti_object (its README), where ROOT/ImageSets/ has no list (good-kitti has the same)
+OBJECT_SPLITS = {"val": (5, 6, 19, 20, 21, 24, 28, 1545),
+                 "train": (3, 10, 11, 13, 14, 16, 18, 22, 26, 29, 142, 217)}
+
+
 @dataclass
 class Protocol:
-    trunc_map: dict = field(default_factory=lambda: dict(DEFAULT_TRUNC_MAP))
+    trunc_map: dict = field(default_factory=lambda: dict(DEFAULT_TRUNC_MAP))  # None: truncation as labelled
     dontcare: str = "2d"               # "2d": official 2D DontCare test on the detection's image box; "off"
     dontcare_thresh: float = None      # None: the class IoU threshold, as the official code
     gt_height_inclusive: bool = False  # False: GT ignored if h < min (eval.cpp); True: h <= min (python ports)
 
     def as_dict(self):
-        return {"trunc_map": {str(k): v for k, v in sorted(self.trunc_map.items())},
+        return {"trunc_map": "as labelled" if self.trunc_map is None
+                else {str(k): v for k, v in sorted(self.trunc_map.items())},
                 "dontcare": self.dontcare,
                 "dontcare_thresh": self.dontcare_thresh if self.dontcare_thresh is not None
                 else "class IoU threshold",
@@ -203,6 +214,84 @@ def load_pointrcnn(det_dir, seqmap, warn=print):
                 warn(f"warning: no detection file {path}")
     det = Boxes.concat(parts)
     return det.subset(_in_range(det, seqmap))
+
+
+def object_frames(root, spec):
+    """The frame ids of --frames SPEC in a KITTI object layout, as good-kitti --layout object reads them:
+    val / train (ROOT/ImageSets/SPEC.txt where it exists, else OBJECT_SPLITS), all (every
+    training/calib/NNNNNN.txt, ascending), or ID[,ID...]."""
+    if spec in ("val", "train"):
+        path = os.path.join(root, "ImageSets", f"{spec}.txt")
+        if os.path.exists(path):
+            with open(path) as f:
+                ids = [int(ln) for ln in f.read().split()]
+        else:
+            ids = list(OBJECT_SPLITS[spec])
+    elif spec == "all":
+        ids = sorted(int(n[:6]) for n in os.listdir(os.path.join(root, "training", "calib"))
+                     if len(n) == 10 and n.endswith(".txt") and n[:6].isdigit())
+    else:
+        parts = spec.split(",")
+        if not all(p.isdigit() and len(p) <= 6 for p in parts):
+            raise ValueError(f"frames '{spec}': not val, train, all or ID[,ID...]")
+        ids = [int(p) for p in parts]
+    if not ids or len(set(ids)) != len(ids):
+        raise ValueError(f"frames '{spec}': empty, or a frame twice")
+    return ids
+
+
+def read_object_file(path, idx, with_score):
+    """A label_2 file (15 columns) or an object result file (16 columns, with score) as the boxes of
+    'sequence' idx, frame 0 (one frame a file). CR LF is whitespace here."""
+    ncol = 16 if with_score else 15
+    types, num = [], []
+    with open(path) as f:
+        for lineno, line in enumerate(f, 1):
+            p = line.split()
+            if not p:
+                continue
+            if len(p) != ncol:
+                raise ValueError(f"{path}:{lineno}: expected {ncol} columns, got {len(p)}")
+            types.append(p[0])
+            num.append([0, -1] + p[1:])
+    return _boxes_from_columns(idx, types, np.array(num, dtype=float).reshape(len(types), ncol + 1))
+
+
+def object_seqmap(ids):
+    """Each object frame as a one-frame 'sequence' (named by its id): the tracking machinery as is, and
+    --per-seq becomes per frame."""
+    return [(f"{i:06d}", 0, 1) for i in ids]
+
+
+def load_object_groundtruth(object_root, seqmap):
+    return Boxes.concat([read_object_file(os.path.join(object_root, "training", "label_2", f"{s}.txt"), i, False)
+                         for i, (s, _, _) in enumerate(seqmap)])
+
+
+def load_object_results(results_dir, seqmap, warn=print):
+    parts = []
+    for i, (s, _, _) in enumerate(seqmap):
+        path = os.path.join(results_dir, f"{s}.txt")
+        if not os.path.exists(path):
+            warn(f"warning: no result file {path}: frame {s} has no detections")
+            continue
+        parts.append(read_object_file(path, i, True))
+    return Boxes.concat(parts)
+
+
+def evaluate_object(object_root, results_dir, frames, classes=CLASSES, per_frame=False, protocol=None,
+                    warn=print):
+    """Object mode: results_dir/NNNNNN.txt against training/label_2/NNNNNN.txt for the frames (a --frames
+    spec or a list of ids). The protocol's default takes the truncation as labelled."""
+    ids = object_frames(object_root, frames) if isinstance(frames, str) else list(frames)
+    seqmap = object_seqmap(ids)
+    protocol = protocol or Protocol(trunc_map=None)
+    gt = load_object_groundtruth(object_root, seqmap)
+    det = load_object_results(results_dir, seqmap, warn)
+    res = evaluate_boxes(gt, det, seqmap, classes, per_frame, protocol)
+    res["layout"] = "object"
+    res["frames_spec"] = frames if isinstance(frames, str) else ",".join(f"{i:06d}" for i in ids)
+    return res
 
 
 # --------------------------------------------------------------------------------------------------
@@ -503,10 +592,13 @@ class ClassData:
         self.dc = gt.subset(gt.type == "dontcare")
         self.d = det.subset(det.type == name)
         self.protocol = protocol
-        unknown = set(np.unique(self.g.trunc[self.g_valid]).tolist()) - set(protocol.trunc_map)
-        if unknown:
-            raise ValueError(f"truncation levels {sorted(unknown)} not in the truncation map")
-        self.g_trunc = np.array([protocol.trunc_map.get(t, 1.0) for t in self.g.trunc.tolist()])
+        if protocol.trunc_map is None:  # object labels: the truncated fraction itself
+            self.g_trunc = self.g.trunc.astype(float)
+        else:
+            unknown = set(np.unique(self.g.trunc[self.g_valid]).tolist()) - set(protocol.trunc_map)
+            if unknown:
+                raise ValueError(f"truncation levels {sorted(unknown)} not in the truncation map")
+            self.g_trunc = np.array([protocol.trunc_map.get(t, 1.0) for t in self.g.trunc.tolist()])
         gi, dj = group_pairs(self.g.key, self.d.key)
         bev, iou3 = pair_overlaps(self.g.xyz[gi], self.g.hwl[gi], self.g.ry[gi],
                                   self.d.xyz[dj], self.d.hwl[dj], self.d.ry[dj])
@@ -615,7 +707,10 @@ def _f(x):
 def markdown(res, classes):
     lines = []
     seqs = res["seqs"]
-    lines.append(f"## KITTI AP R40 (%), sequences {','.join(seqs)} ({res['frames']} frames), pooled")
+    if res.get("layout") == "object":
+        lines.append(f"## KITTI AP R40 (%), object frames {res['frames_spec']} ({res['frames']} frames), pooled")
+    else:
+        lines.append(f"## KITTI AP R40 (%), sequences {','.join(seqs)} ({res['frames']} frames), pooled")
     lines.append("")
     lines.append("| class | IoU | 3D easy | 3D moderate | 3D hard | BEV easy | BEV moderate | BEV hard "
                  "| GT easy / mod / hard |")
@@ -638,9 +733,9 @@ def markdown(res, classes):
     lines.append(f"| **mAP** | | | | | {_f(res['center_distance_mAP'])} | | |")
     if res["per_seq"]:
         lines.append("")
-        lines.append("## Per sequence")
+        lines.append("## Per frame" if res.get("layout") == "object" else "## Per sequence")
         lines.append("")
-        lines.append("| seq | class | 3D easy | 3D mod | 3D hard | BEV easy | BEV mod | BEV hard | CD mean "
+        lines.append(f"| {'frame' if res.get('layout') == 'object' else 'seq'} | class | 3D easy | 3D mod | 3D hard | BEV easy | BEV mod | BEV hard | CD mean "
                      "| GT mod |")
         lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
         for s in seqs:
@@ -662,7 +757,9 @@ def parse_trunc_map(text):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--root", required=True, help="kitti_tracking folder (seqmaps/, training/label_02/)")
+    ap.add_argument("--root", help="kitti_tracking folder (seqmaps/, training/label_02/)")
+    ap.add_argument("--object-root", metavar="DIR",
+                    help="object mode: a kitti_object folder (training/label_2/NNNNNN.txt), results DIR/NNNNNN.txt")
     src = ap.add_mutually_exclusive_group(required=True)
     src.add_argument("--results", help="folder of SEQ.txt result files (18-column KITTI tracking format)")
     src.add_argument("--det-pointrcnn", metavar="DIR",
@@ -671,29 +768,45 @@ def main(argv=None):
     ap.add_argument("--classes", default=",".join(CLASSES))
     ap.add_argument("--json", help="write every number to this file")
     ap.add_argument("--per-seq", action="store_true", help="also evaluate each sequence alone")
-    ap.add_argument("--trunc-map", default="0:0,1:1,2:1",
-                    help="label truncation level -> fraction (default 0:0,1:1,2:1: only level 0 evaluated)")
+    ap.add_argument("--trunc-map", default=None,
+                    help="label truncation level -> fraction (default 0:0,1:1,2:1: only level 0 evaluated; "
+                         "object mode: the labelled fraction itself)")
     ap.add_argument("--dontcare", choices=("2d", "off"), default="2d",
                     help="2d (default): unmatched detections whose image box lies in a DontCare region "
                          "are ignored; off: no DontCare handling")
     ap.add_argument("--dontcare-thresh", type=float, default=None,
                     help="intersection over the detection's 2D area above which it is in DontCare "
                          "(default: the class IoU threshold, as the official code)")
-    ap.add_argument("--frames", metavar="A:B", help="only frames A..B-1 of each sequence")
+    ap.add_argument("--frames", metavar="A:B",
+                    help="only frames A..B-1 of each sequence; object mode: val|train|all|ID[,ID...] (default all)")
     a = ap.parse_args(argv)
+    if (a.root is None) == (a.object_root is None):
+        ap.error("one of --root (tracking) or --object-root (object) is required")
+    if a.object_root is not None and (a.det_pointrcnn or a.seqs):
+        ap.error("--object-root takes --results and --frames, not --det-pointrcnn or --seqs")
     classes = [c.strip() for c in a.classes.split(",") if c.strip()]
     for c in classes:
         if c.lower() not in IOU_THRESH:
             ap.error(f"unknown class {c}; known: {', '.join(CLASSES)}")
     classes = [next(k for k in CLASSES if k.lower() == c.lower()) for c in classes]
     seqs = [s.strip() for s in a.seqs.split(",")] if a.seqs else None
-    protocol = Protocol(trunc_map=parse_trunc_map(a.trunc_map), dontcare=a.dontcare,
-                        dontcare_thresh=a.dontcare_thresh)
+    trunc_map = a.trunc_map if a.trunc_map is not None else (None if a.object_root else "0:0,1:1,2:1")
+    protocol = Protocol(trunc_map=parse_trunc_map(trunc_map) if trunc_map is not None else None,
+                        dontcare=a.dontcare, dontcare_thresh=a.dontcare_thresh)
     t0 = time.time()
-    frames = tuple(int(x) for x in a.frames.split(":")) if a.frames else None
-    res = evaluate(a.root, a.results, seqs, classes, a.per_seq, protocol, a.det_pointrcnn,
-                   warn=lambda m: print(m, file=sys.stderr), frames=frames)
+    warn = lambda m: print(m, file=sys.stderr)  # noqa: E731
+    if a.object_root is not None:
+        try:
+            res = evaluate_object(a.object_root, a.results, a.frames or "all", classes, a.per_seq, protocol, warn)
+        except ValueError as e:
+            ap.error(str(e))
+    else:
+        frames = tuple(int(x) for x in a.frames.split(":")) if a.frames else None
+        res = evaluate(a.root, a.results, seqs, classes, a.per_seq, protocol, a.det_pointrcnn, warn=warn,
+                       frames=frames)
     res["source"] = {"results": a.results, "det_pointrcnn": a.det_pointrcnn}
+    if a.object_root is not None:
+        res["source"]["object_root"] = a.object_root
     res["seconds"] = time.time() - t0
     print(markdown(res, classes))
     print(f"\n({res['seconds']:.1f} s)", file=sys.stderr)
