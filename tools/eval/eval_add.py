@@ -4,8 +4,9 @@
 
     eval_add.py GOOD_KITTI --data ../shared/data [--out DIR] [--md FILE] [--extra "ARGS"] [--check]
 
-Runs good-kitti with and without --no-add (PointRCNN + RRC on 0001; no 3D detections and the
-Frustum-PointNets RGB 2D boxes on object 000000, converted to a one-frame tracking layout in DIR),
+Runs good-kitti with and without --no-add (PointRCNN + RRC on 0001; on object 000000, `--layout object
+--det3d none --det2d fpointnet`: no 3D detections, the Frustum-PointNets RGB 2D boxes, the frame's own
+calib, full scan and image size; evaluated with kitti_eval.py's object mode against label_2),
 then prints per class: AP R40 (3D / BEV, moderate and hard), the recall reached (3D and BEV at the
 class IoU, and BEV centre distance within 2 m), and for the added cuboids the depth error against the
 ground truth they hit (same class, 2D IoU of the projected cuboid with the GT box >= 0.5).
@@ -26,54 +27,70 @@ import kitti_eval  # noqa: E402
 CLASSES = ("Car", "Pedestrian")
 
 
-def object_as_tracking(data, dst):
-    """KITTI object 000000 as sequence 0000 of a tracking layout (one frame, no 3D detections)."""
-    src = os.path.join(data, "kitti_object")
-    for d in ("seqmaps", "training/calib", "training/label_02", "training/velodyne/0000",
-              "training/image_02/0000", "detections/pointrcnn/Car", "detections/pointrcnn/Pedestrian",
-              "detections/pointrcnn/Cyclist", "detections/rrc/Car", "detections/rrc/Pedestrian"):
-        os.makedirs(os.path.join(dst, d), exist_ok=True)
-    with open(os.path.join(dst, "seqmaps", "dev.seqmap"), "w") as f:
-        f.write("0000 empty 000000 000001\n")
-    with open(os.path.join(src, "training/calib/000000.txt")) as f, \
-            open(os.path.join(dst, "training/calib/0000.txt"), "w") as g:
-        g.write(f.read())
-    with open(os.path.join(src, "training/label_2/000000.txt")) as f, \
-            open(os.path.join(dst, "training/label_02/0000.txt"), "w") as g:
-        for i, line in enumerate(f):
-            if line.strip():
-                g.write(f"0 {i} {line.strip()}\n")
-    for name, sub in (("velodyne/000000.bin", "training/velodyne/0000/000000.bin"),
-                      ("image_2/000000.png", "training/image_02/0000/000000.png")):
-        link = os.path.join(dst, sub)
-        if not os.path.exists(link):
-            os.symlink(os.path.join(src, "training", name), link)
-    for c in ("Car", "Pedestrian", "Cyclist"):
-        open(os.path.join(dst, "detections/pointrcnn", c, "0000.txt"), "w").close()  # no 3D detections
-    names = {1: "Pedestrian", 2: "Car"}
-    out = {c: open(os.path.join(dst, "detections/rrc", c, "0000.txt"), "w") for c in names.values()}
-    with open(os.path.join(src, "detections/fpointnet_rgb_2d/rgb_detection_000000.txt")) as f:
-        for line in f:
-            p = line.split()
-            if len(p) == 7 and int(p[1]) in names:
-                out[names[int(p[1])]].write(f"0,{p[3]},{p[4]},{p[5]},{p[6]},{p[2]}\n")
-    for h in out.values():
-        h.close()
-
-
-def run(good_kitti, root, seq, det3d, out_dir, extra):
+def run(good_kitti, case, out_dir, extra):
+    """good-kitti on one case (tracking: SEQ.txt; object: results/NNNNNN.txt) with --objects and --stats."""
     os.makedirs(out_dir, exist_ok=True)
-    cmd = [good_kitti, "--root", root, "--seq", seq, "--det3d", det3d, "--det2d", "rrc",
-           "--out", os.path.join(out_dir, f"{seq}.txt"), "--objects", os.path.join(out_dir, f"{seq}.obj"),
-           "--stats", os.path.join(out_dir, f"{seq}.stats"), "--no-track"] + extra
+    if case["layout"] == "tracking":
+        cmd = [good_kitti, "--root", case["root"], "--seq", case["seq"], "--det3d", case["det3d"], "--det2d", "rrc",
+               "--out", os.path.join(out_dir, f"{case['seq']}.txt"), "--no-track"]
+    else:  # independent frames: this layout has no tracker
+        cmd = [good_kitti, "--layout", "object", "--root", case["root"], "--frames", case["frames"],
+               "--det3d", case["det3d"], "--det2d", "fpointnet", "--out", os.path.join(out_dir, "results")]
+    cmd += ["--objects", os.path.join(out_dir, "run.obj"), "--stats", os.path.join(out_dir, "run.stats")] + extra
     subprocess.run(cmd, check=True)
     stats = {}
-    with open(os.path.join(out_dir, f"{seq}.stats")) as f:
+    with open(os.path.join(out_dir, "run.stats")) as f:
         for line in f:
             p = line.split()
             if len(p) == 2:
                 stats[p[0]] = p[1]
     return stats
+
+
+def evaluate(case, out_dir):
+    if case["layout"] == "tracking":
+        return kitti_eval.evaluate(case["root"], out_dir, [case["seq"]], list(CLASSES), False, kitti_eval.Protocol(),
+                                   warn=lambda m: None, frames=case["range"])
+    return kitti_eval.evaluate_object(case["root"], os.path.join(out_dir, "results"), case["frames"], list(CLASSES),
+                                      warn=lambda m: None)
+
+
+def object_rows(root, frames, folder, fmt):
+    """The lines of folder/NNNNNN.txt for the frames, as tracking-format columns (frame, track -1, ...)."""
+    rows = []
+    for fr in kitti_eval.object_frames(root, frames):
+        with open(os.path.join(folder, fmt.format(fr))) as f:
+            rows += [[str(fr), "-1"] + line.split() for line in f if line.strip()]
+    return rows
+
+
+def result_rows(case, out_dir):
+    """(frame, tracking-format columns, provenance) of every result line of a run, in the --objects order."""
+    with open(os.path.join(out_dir, "run.obj")) as o:
+        prov = [line.split() for line in o if not line.startswith("#")]
+    if case["layout"] == "tracking":
+        with open(os.path.join(out_dir, f"{case['seq']}.txt")) as r:
+            rows = [line.split() for line in r]
+    else:  # no frame column in the object files: the frames in list order, as the --objects file has them
+        rows = object_rows(case["root"], case["frames"], os.path.join(out_dir, "results"), "{:06d}.txt")
+    if len(rows) != len(prov) or any(int(p[0]) != int(ob[0]) for p, ob in zip(rows, prov)):
+        raise RuntimeError(f"{out_dir}: the result lines and the --objects lines disagree")
+    return [(int(p[0]), p, ob[1]) for p, ob in zip(rows, prov)]
+
+
+def gt_boxes(case):
+    """frame -> [(class, 2D box, x, z)] of the evaluated classes."""
+    if case["layout"] == "tracking":
+        with open(os.path.join(case["root"], "training", "label_02", f"{case['seq']}.txt")) as f:
+            rows = [line.split() for line in f]
+    else:
+        rows = object_rows(case["root"], case["frames"], os.path.join(case["root"], "training", "label_2"),
+                           "{:06d}.txt")
+    gt = {}
+    for p in rows:
+        if len(p) >= 17 and p[2] in CLASSES:
+            gt.setdefault(int(p[0]), []).append((p[2], [float(x) for x in p[6:10]], float(p[13]), float(p[15])))
+    return gt
 
 
 def iou2d(a, b):
@@ -85,29 +102,24 @@ def iou2d(a, b):
     return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
 
 
-def added_depth_errors(root, seq, out_dir, frames):
+def in_range(case, fr):
+    lo, hi = case.get("range", (0, 1 << 30))
+    return lo <= fr < hi
+
+
+def added_depth_errors(case, out_dir):
     """(class, depth error m, lateral error m, GT depth m) of each added cuboid that hits a GT box."""
-    gt = {}
-    with open(os.path.join(root, "training", "label_02", f"{seq}.txt")) as f:
-        for line in f:
-            p = line.split()
-            if len(p) >= 17 and p[2] in CLASSES:
-                gt.setdefault(int(p[0]), []).append((p[2], [float(x) for x in p[6:10]], float(p[13]),
-                                                     float(p[15])))
+    gt = gt_boxes(case)
     res, n_added = [], {c: 0 for c in CLASSES}
-    with open(os.path.join(out_dir, f"{seq}.txt")) as r, open(os.path.join(out_dir, f"{seq}.obj")) as o:
-        objs = [line.split() for line in o if not line.startswith("#")]
-        for line, ob in zip(r, objs):
-            p = line.split()
-            fr = int(p[0])
-            if ob[1] != "added" or not frames[0] <= fr < frames[1] or p[2] not in CLASSES:
-                continue
-            n_added[p[2]] += 1
-            box = [float(x) for x in p[6:10]]
-            best = max(((iou2d(box, g[1]), g) for g in gt.get(fr, []) if g[0] == p[2]), default=(0, None))
-            if best[0] >= 0.5:
-                g = best[1]
-                res.append((p[2], abs(float(p[15]) - g[3]), abs(float(p[13]) - g[2]), g[3]))
+    for fr, p, prov in result_rows(case, out_dir):
+        if prov != "added" or not in_range(case, fr) or p[2] not in CLASSES:
+            continue
+        n_added[p[2]] += 1
+        box = [float(x) for x in p[6:10]]
+        best = max(((iou2d(box, g[1]), g) for g in gt.get(fr, []) if g[0] == p[2]), default=(0, None))
+        if best[0] >= 0.5:
+            g = best[1]
+            res.append((p[2], abs(float(p[15]) - g[3]), abs(float(p[13]) - g[2]), g[3]))
     return res, n_added
 
 
@@ -142,43 +154,43 @@ def main():
     if a.check:  # exit 77 (skipped) without the data unless GOOD_NO_SKIP is set
         sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
         import shared_data
-        rc = shared_data.missing(os.path.join(a.data, "kitti_tracking", "training", "velodyne"))
-        if rc is not None:
-            return rc
+        for need in (os.path.join("kitti_tracking", "training", "velodyne"),
+                     os.path.join("kitti_object", "training", "velodyne")):
+            rc = shared_data.missing(os.path.join(a.data, need))
+            if rc is not None:
+                return rc
     work = a.out or tempfile.mkdtemp(prefix="good_add_")
-    trk = os.path.join(a.data, "kitti_tracking")
-    obj_root = os.path.join(work, "object_as_tracking")
-    object_as_tracking(a.data, obj_root)
-    cases = [("KITTI tracking 0001 frames 0-30", trk, "0001", "pointrcnn", (0, 31)),
-             ("KITTI object 000000 (2D only)", obj_root, "0000", "pointrcnn", (0, 1))]
+    cases = [dict(title="KITTI tracking 0001 frames 0-30", layout="tracking",
+                  root=os.path.join(a.data, "kitti_tracking"), seq="0001", det3d="pointrcnn", range=(0, 31)),
+             dict(title="KITTI object 000000 (2D only)", layout="object", root=os.path.join(a.data, "kitti_object"),
+                  frames="000000", det3d="none")]
     lines, failures = [], []
     extra = a.extra.split()
-    for title, root, seq, det3d, frames in cases:
+    for case in cases:
+        title = case["title"]
         rows = {}
         for name, flags in (("without add", ["--no-add"]), ("with add", extra)):
             od = os.path.join(work, title.split()[1] + "_" + name.replace(" ", "_"))
-            stats = run(a.good_kitti, root, seq, det3d, od, flags)
-            res = kitti_eval.evaluate(root, od, [seq], list(CLASSES), False, kitti_eval.Protocol(),
-                                      warn=lambda m: None, frames=frames)
+            stats = run(a.good_kitti, case, od, flags)
+            res = evaluate(case, od)
             rows[name] = ({c: summary(res, c, name) for c in CLASSES}, stats, od)
-        errs, n_added = added_depth_errors(root, seq, rows["with add"][2], frames)
-        if a.png:
+        errs, n_added = added_depth_errors(case, rows["with add"][2])
+        if a.png and case["layout"] != "tracking":
+            print(f"(--png: plot_kitti.py draws tracking frames only; no PNG for {title})")
+        elif a.png:
             os.makedirs(a.png, exist_ok=True)
-            od_w, od_n = rows["with add"][2], rows["without add"][2]
-            with open(os.path.join(od_w, f"{seq}.txt")) as r, open(os.path.join(od_w, f"{seq}.obj")) as o:
-                prov = [ln.split()[1] for ln in o if not ln.startswith("#")]
-                per = {}
-                for line, pv in zip(r, prov):
-                    fr = int(line.split()[0])
-                    if pv == "added" and frames[0] <= fr < frames[1]:
-                        per[fr] = per.get(fr, 0) + 1
+            od_w, od_n, seq = rows["with add"][2], rows["without add"][2], case["seq"]
+            per = {}
+            for fr, _, pv in result_rows(case, od_w):
+                if pv == "added" and in_range(case, fr):
+                    per[fr] = per.get(fr, 0) + 1
             if per:
                 fr = max(sorted(per), key=lambda k: per[k])
                 png = os.path.join(a.png, f"add_{seq}_{fr:06d}.png")
                 subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                                             "plot_kitti.py"), "--root", root, "--seq", seq,
+                                                             "plot_kitti.py"), "--root", case["root"], "--seq", seq,
                                 "--frame", str(fr), "--fused", os.path.join(od_w, f"{seq}.txt"), "--objects",
-                                os.path.join(od_w, f"{seq}.obj"), "--baseline", os.path.join(od_n, f"{seq}.txt"),
+                                os.path.join(od_w, "run.obj"), "--baseline", os.path.join(od_n, f"{seq}.txt"),
                                 "--min-score", "0.3", "--out", png], check=True)
         st = rows["with add"][1]
         lines.append(f"### {title}\n")
