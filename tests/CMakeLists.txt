@@ -136,6 +136,12 @@ if(NOT CMAKE_CROSSCOMPILING)
              COMMAND ${GOOD_PYTHON} ${PROJECT_SOURCE_DIR}/tools/eval/eval_add.py $<TARGET_FILE:good-kitti>
                      --data ${GOOD_SHARED_DATA} --check)
     set_tests_properties(add_vs_gt PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
+    # good-kitti --layout object on the KITTI object frames: files per frame, per-frame accounting, add only
+    # from the frame's own 2D boxes, independent frames, image sizes, refused inputs
+    add_test(NAME kitti_object_layout
+             COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_kitti_object.py $<TARGET_FILE:good-kitti>
+                     ${GOOD_SHARED_DATA})
+    set_tests_properties(kitti_object_layout PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 300)
   endif()
   add_test(NAME memory_doc
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
