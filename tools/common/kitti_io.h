@@ -3,8 +3,8 @@
 #define GOOD_KITTI_IO_H
 /*
  * KITTI adapters for the tools (not part of the library): calibration,
- * detection files of the ../shared/data/kitti_tracking layout, and the
- * camera <-> LiDAR box conversions. Uses the heap (tools may).
+ * detection files of the ../shared/data/kitti_tracking and kitti_object layouts,
+ * and the camera <-> LiDAR box conversions. Uses the heap (tools may).
  */
 #include <stddef.h>
 #include <stdio.h>
