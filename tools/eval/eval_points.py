@@ -9,6 +9,9 @@ Sets (each a fold of its own; a frame counts only where a LiDAR scan exists, vel
   0000      KITTI tracking 0000, all 154 frames (reduced scans), PointRCNN + RRC
   0001      KITTI tracking 0001 frames 0-30 (full 64-beam scans), PointRCNN + RRC
   singles   KITTI tracking 0007 55/93/302, 0009 151, 0020 611/723 (reduced scans), PointRCNN + RRC
+  obj-val   KITTI object val frames (8, reduced scans): Point-GNN Car (a Car-only 3D detector) + F-PointNet 2D
+  obj-train KITTI object train frames (12, reduced scans): no 3D detections, F-PointNet 2D (add alone; the 2D
+            detector was likely trained on these frames)
 The whole sequence runs (the tracker needs none here: every rung has --no-track), and only the frames with a
 scan are scored. Per rung, set and class (Car, Pedestrian, Cyclist): AP R40 3D / BEV moderate, centre-distance
 AP (mean over 0.5/1/2/4 m), the recall reached at the class IoU (3D and BEV, moderate GT), the recall at 1 m and
@@ -38,6 +41,9 @@ SETS = {
     "0000": ("pointrcnn", {"0000": None}),
     "0001": ("pointrcnn", {"0001": range(0, 31)}),
     "singles": ("pointrcnn", {"0007": (55, 93, 302), "0009": (151,), "0020": (611, 723)}),
+    # KITTI object frames (good-kitti --layout object, F-PointNet 2D): val with Point-GNN Car, train with no 3D
+    "obj-val": ("pointgnn", "val"),
+    "obj-train": ("none", "train"),
 }
 # Every rung spelt out (--no-track: the stages alone). 'reference' is today's default.
 RUNGS = {
@@ -54,11 +60,21 @@ def scan_frames(training, seq, frames, n_frames):
     return sorted(f for f in cand if shared_data.scan_path(training, seq, f)[0] is not None)
 
 
+def is_object(set_name):
+    return isinstance(SETS[set_name][1], str)
+
+
 def run(good_kitti, root, seq, det3d, out_dir, flags):
+    """One good-kitti run: a tracking sequence seq under root, or (seq = 'obj-...') an object frame list."""
     os.makedirs(out_dir, exist_ok=True)
-    cmd = [good_kitti, "--root", root, "--seq", seq, "--det3d", det3d, "--det2d", "rrc",
-           "--out", os.path.join(out_dir, f"{seq}.txt"), "--objects", os.path.join(out_dir, f"{seq}.obj"),
-           "--stats", os.path.join(out_dir, f"{seq}.stats")] + BASE + flags
+    if seq.startswith("obj-"):
+        cmd = [good_kitti, "--layout", "object", "--root", root, "--frames", SETS[seq][1], "--det3d", det3d,
+               "--det2d", "fpointnet", "--out", os.path.join(out_dir, seq)]
+    else:
+        cmd = [good_kitti, "--root", root, "--seq", seq, "--det3d", det3d, "--det2d", "rrc",
+               "--out", os.path.join(out_dir, f"{seq}.txt")]
+    cmd += ["--objects", os.path.join(out_dir, f"{seq}.obj"), "--stats", os.path.join(out_dir, f"{seq}.stats")] + \
+        BASE + flags
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(" ".join(cmd) + "\n" + r.stderr)
@@ -141,12 +157,37 @@ def depth_errors(added, gt):
     return out
 
 
-def score_set(data, set_name, rung_dir):
-    """Metrics of one set (or a list of sets, pooled) in one rung's output folder."""
-    names = [set_name] if isinstance(set_name, str) else list(set_name)
-    seqs = {}
-    for n in names:
-        seqs.update(SETS[n][1])
+def object_rows(folder, ids):
+    """The lines of folder/NNNNNN.txt for the object frames ids, as tracking-format columns (frame, -1, ...)."""
+    rows = []
+    for fr in ids:
+        with open(os.path.join(folder, f"{fr:06d}.txt")) as f:
+            rows += [[str(fr), "-1"] + line.split() for line in f if line.strip()]
+    return rows
+
+
+def set_boxes(data, set_name, rung_dir):
+    """(seqmap, GT, detections, added cuboids, GT rows per key) of one set, truncation as a fraction."""
+    det3d, seqs = SETS[set_name]
+    if is_object(set_name):
+        root = os.path.join(data, "kitti_object")
+        ids = kitti_eval.object_frames(root, seqs)
+        seqmap = kitti_eval.object_seqmap(ids)
+        gt = kitti_eval.load_object_groundtruth(root, seqmap)
+        det = kitti_eval.load_object_results(os.path.join(rung_dir, set_name), seqmap, warn=lambda m: None)
+        rows = object_rows(os.path.join(rung_dir, set_name), ids)
+        with open(os.path.join(rung_dir, f"{set_name}.obj")) as o:
+            prov = [line.split() for line in o if not line.startswith("#")]
+        if len(rows) != len(prov) or any(int(p[0]) != int(ob[0]) for p, ob in zip(rows, prov)):
+            raise RuntimeError(f"{rung_dir}/{set_name}: the result lines and the --objects lines disagree")
+        added = [(f"{set_name}/{int(p[0])}", int(ob[4]), p[2], [float(x) for x in p[6:10]], float(p[15]),
+                  float(p[16])) for p, ob in zip(rows, prov) if ob[1] == "added"]
+        gtr = {}
+        for p in object_rows(os.path.join(root, "training", "label_2"), ids):
+            if p[2] in CLASSES:
+                gtr.setdefault(f"{set_name}/{int(p[0])}", []).append(
+                    (p[2], [float(x) for x in p[6:10]], float(p[15]), float(p[16])))
+        return seqmap, gt, det, added, gtr, len(ids)
     root = os.path.join(data, "kitti_tracking")
     training = os.path.join(root, "training")
     seqmap = kitti_eval.read_seqmap(root, list(seqs))
@@ -159,8 +200,35 @@ def score_set(data, set_name, rung_dir):
             if len(b) else np.zeros(0, bool)
 
     gt, det = gt.subset(in_scan(gt)), det.subset(in_scan(det))
-    res = kitti_eval.evaluate_boxes(gt, det, seqmap, CLASSES, False, kitti_eval.Protocol())
-    out = {"frames": sum(len(v) for v in keep.values()), "classes": {}, "added": {}, "depth": {}}
+    tm = kitti_eval.DEFAULT_TRUNC_MAP  # tracking levels -> fractions, as kitti_eval's tracking default
+    gt.trunc = np.array([tm.get(t, 1.0) for t in gt.trunc.tolist()], dtype=float)
+    added, gtr = [], {}
+    for s in seqs:
+        for fr, j, c, b2, z, ry in added_boxes(rung_dir, s, keep[s]):
+            added.append((f"{s}/{fr}", j, c, b2, z, ry))
+        for fr, g in gt_boxes(root, s).items():
+            gtr[f"{s}/{fr}"] = g
+    return seqmap, gt, det, added, gtr, sum(len(v) for v in keep.values())
+
+
+def score_set(data, set_name, rung_dir):
+    """Metrics of one set (or a list of sets, pooled) in one rung's output folder."""
+    names = [set_name] if isinstance(set_name, str) else list(set_name)
+    seqmap, gts, dets, added, gtr, n_frames = [], [], [], [], {}, 0
+    for n in names:
+        sm, g, d, ad, gr, nf = set_boxes(data, n, rung_dir)
+        g.seq = g.seq + len(seqmap)
+        d.seq = d.seq + len(seqmap)
+        seqmap += [(f"{n}:{q}", a, b) for q, a, b in sm]
+        gts.append(g)
+        dets.append(d)
+        added += ad
+        gtr.update(gr)
+        n_frames += nf
+    gt, det = kitti_eval.Boxes.concat(gts), kitti_eval.Boxes.concat(dets)
+    protocol = kitti_eval.Protocol(trunc_map=None)
+    res = kitti_eval.evaluate_boxes(gt, det, seqmap, CLASSES, False, protocol)
+    out = {"frames": n_frames, "classes": {}, "added": {}, "depth": {}}
     for c in CLASSES:
         r = res["pooled"][c]
         row = {"n_gt": r["3d"]["moderate"]["n_gt"]}
@@ -169,17 +237,14 @@ def score_set(data, set_name, rung_dir):
             rec = r[m]["moderate"]["recall"]
             row[f"{m}_recall"] = 100.0 * max(rec) if row["n_gt"] else None
         row["cd"] = r["center_distance"]["mean"]
-        cd = kitti_eval.ClassData(c, gt, det, kitti_eval.Protocol())
+        cd = kitti_eval.ClassData(c, gt, det, protocol)
         row["r1m"] = centre_recall(cd, 1.0)
         row["r05m"] = centre_recall(cd, 0.5)
         out["classes"][c] = row
-    for s in seqs:
-        added = added_boxes(rung_dir, s, keep[s])
-        errs = depth_errors(added, gt_boxes(root, s))
-        for fr, j, c, _, _, _ in added:
-            out["added"][c] = out["added"].get(c, 0) + 1
-        for (fr, j), v in errs.items():
-            out["depth"][f"{s}/{fr}/{j}"] = v
+    for _, _, c, _, _, _ in added:
+        out["added"][c] = out["added"].get(c, 0) + 1
+    for (key, j), v in depth_errors(added, gtr).items():
+        out["depth"][f"{key}/{j}"] = v
     return out
 
 
@@ -239,11 +304,12 @@ def main():
     for n in names:
         for s in sets:
             det3d, seqs = SETS[s]
-            for q in seqs:
+            for q in ([s] if is_object(s) else seqs):
                 jobs.append((n, s, q, det3d))
     print(f"eval_points: {len(names)} rungs x {len(sets)} sets ({len(jobs)} good-kitti runs) in {work}", flush=True)
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        futs = {ex.submit(run, a.good_kitti, os.path.join(a.data, "kitti_tracking"), q, det3d,
+        futs = {ex.submit(run, a.good_kitti, os.path.join(a.data, "kitti_object" if q.startswith("obj-") else
+                                                          "kitti_tracking"), q, det3d,
                           os.path.join(work, n), rungs[n] + extra): (n, q) for n, s, q, det3d in jobs}
         for k, fu in enumerate(concurrent.futures.as_completed(futs), 1):
             fu.result()
