@@ -99,12 +99,15 @@ static good_box2d_t box_of(const good_box3d_t *b)
 
 static void test_add_recovers_depth(void **state)
 {
-    static const float dist[4] = {8.0f, 15.0f, 25.0f, 40.0f};
+    /* Algorithm 1 with the yaw of the 2D fit at 8-40 m, then with the yaw from the points (the default) */
+    static const float dist[8] = {8.0f, 15.0f, 25.0f, 40.0f, 8.0f, 15.0f, 25.0f, 40.0f};
     good_rng_t r;
     int i;
     (void)state;
     r.s = 0x9E3779B97F4A7C15ull * 7u;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < 8; i++) {
+        g_cfg.mode = GOOD_ADD_PAPER;
+        g_cfg.yaw_points = i < 4 ? 0u : 30u;
         const good_box3d_t car = car_at(dist[i], 1.5f, 0.3f);
         const good_box2d_t b2 = box_of(&car);
         const size_t n = scene(&car, 3000, &r);
@@ -135,6 +138,7 @@ static void test_add_paper_sweep_moves_into_points(void **state)
     size_t n;
     (void)state;
     r.s = 0x9E3779B97F4A7C15ull * 8u;
+    g_cfg.mode = GOOD_ADD_PAPER;
     n = scene(&far, 3000, &r);
     assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
     assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
@@ -180,6 +184,8 @@ static int setup_sweep(void **state)
         return -1;
     }
     g_b15 = box_of(&car);
+    g_cfg.bottom_margin_px = -1.0f;
+    g_cfg.yaw_points = 0;
     n = cluster(0, 25.0f, -0.965f, 5);
     g_cfg.mode = GOOD_ADD_NO_SWEEP;
     if (good_add_collect(&g_st, &g_cam, &g_b15, 1, g_pts, n, 4, NULL, g_plane) != GOOD_OK ||
@@ -337,6 +343,7 @@ static void test_add_truncated_bottom_from_points(void **state)
     size_t n;
     (void)state;
     r.s = 0x9E3779B97F4A7C15ull * 14u;
+    g_cfg.bottom_margin_px = -1.0f; /* the default is 2 */
     b2.v_max = fminf(b2.v_max, 375.0f);
     assert_true(b2.v_max == 375.0f);
     n = scene(&car, 3000, &r);
@@ -367,6 +374,7 @@ static void test_add_yaw_from_points(void **state)
     (void)state;
     r.s = 0x9E3779B97F4A7C15ull * 15u;
     n = scene(&car, 3000, &r);
+    g_cfg.yaw_points = 0; /* the default is 30 */
     assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
     assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
     assert_false(info.yaw_from_points);

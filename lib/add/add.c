@@ -40,12 +40,12 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->min_points = 3;
     cfg->n_yaw = 12;
     cfg->n_steps = 20;
-    cfg->mode = GOOD_ADD_PAPER;
+    cfg->mode = GOOD_ADD_PAPER; /* with !reseat_z: the paper's Algorithm 1 exactly (docs/stages/add.md) */
     cfg->camera_only = false;
     cfg->reseat_z = true;
-    cfg->bottom_margin_px = -1.0f;
+    cfg->bottom_margin_px = 2.0f;
     cfg->trunc_quantile = 0.2f;
-    cfg->yaw_points = 0;
+    cfg->yaw_points = 30;
     cfg->ccd_max_iterations = 100;
 }
 
@@ -544,6 +544,8 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
         return cfg->camera_only ? GOOD_OK : GOOD_NOTE_REJECTED;
     }
     sweep(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, ground, plane, &fit, info); /* Algorithm 1 */
+    /* the yaw from the points where the sweep put the cuboid (measured better than before the sweep, or
+     * before and after: docs/stages/add.md) */
     if (cfg->yaw_points > 0u && prior[0] > 1.2f * prior[1]) {
         fit_yaw_points(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, &fit, info);
         box->yaw = good_wrap_pi(fit.yaw);
