@@ -374,7 +374,7 @@ static void test_add_yaw_from_points(void **state)
     (void)state;
     r.s = 0x9E3779B97F4A7C15ull * 15u;
     n = scene(&car, 3000, &r);
-    g_cfg.yaw_points = 0; /* the default is 30 */
+    g_cfg.yaw_points = 0;
     assert_int_equal(good_add_collect(&g_st, &g_cam, &b2, 1, g_pts, n, 4, NULL, g_plane), GOOD_OK);
     assert_int_equal(good_add_build(&g_st, 0, &g_cam, NULL, g_plane, &out, &info), GOOD_OK);
     assert_false(info.yaw_from_points);

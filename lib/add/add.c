@@ -45,7 +45,7 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->reseat_z = true;
     cfg->bottom_margin_px = 2.0f;
     cfg->trunc_quantile = 0.2f;
-    cfg->yaw_points = 30;
+    cfg->yaw_points = 0; /* 30 lowers the yaw error of added cars (14.7 -> 9.5 deg) but was not chosen by the folds */
     cfg->ccd_max_iterations = 100;
 }
 

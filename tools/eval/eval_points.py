@@ -45,12 +45,24 @@ SETS = {
     "obj-val": ("pointgnn", "val"),
     "obj-train": ("none", "train"),
 }
-# Every rung spelt out (--no-track: the stages alone). 'reference' is today's default.
+# Every rung spelt out (--no-track: the stages alone), so that the names keep their meaning when defaults change.
+# 'defaults' is today's default; 'add-no-sweep' is its initial cuboid (before the sweep).
+DEF_ADD = ["--add-mode", "paper", "--add-z", "reseat", "--add-bottom-margin", "2", "--add-yaw-points", "0"]
 RUNGS = {
     "no-add": ["--no-add"],
-    "add-no-sweep": ["--add-mode", "none"],
-    "add-paper": ["--add-mode", "paper"],
-    "add-both": ["--add-mode", "both"],
+    "add-no-sweep": DEF_ADD + ["--add-mode", "none"],
+    "defaults": DEF_ADD,
+    "alg1-paper": ["--add-mode", "paper", "--add-z", "keep", "--add-bottom-margin", "-1", "--add-yaw-points", "0"],
+    "old-default": ["--add-mode", "paper", "--add-z", "reseat", "--add-bottom-margin", "-1", "--add-yaw-points", "0"],
+    "no-trunc": DEF_ADD + ["--add-bottom-margin", "-1"],
+    "yaw-points": DEF_ADD + ["--add-yaw-points", "30"],
+    "both-ways": DEF_ADD + ["--add-mode", "both"],
+    "ground-w0": DEF_ADD + ["--w-ground", "0"],
+    "ground-w0.5": DEF_ADD + ["--w-ground", "0.5"],
+    "ground-w1": DEF_ADD + ["--w-ground", "1"],
+    "ground-w4": DEF_ADD + ["--w-ground", "4"],
+    "ground-plane": DEF_ADD + ["--no-ground", "--refine-on-plane"],
+    "no-refine": DEF_ADD + ["--no-refine"],
 }
 BASE = ["--no-track"]
 
@@ -282,7 +294,10 @@ def main():
     ap.add_argument("--choose", metavar="R1,R2,...",
                     help="leave-one-set-out choice among these rungs (the first is the reference, it wins ties): "
                          "per fold the rung with the best pooled score on the other sets, scored on the held-out "
-                         "one; score = mean over the classes with GT of (3D mod + BEV mod + CD AP) / 3")
+                         "one; score = mean over the classes with GT of (3D mod + BEV mod + CD AP) / 3; a rung "
+                         "competes only if it is not below the reference on any leave-one-more-out subset of the "
+                         "training sets (the stability rule of crossval.py)")
+    ap.add_argument("--no-stable", action="store_true", help="--choose without the stability rule")
     a = ap.parse_args()
     rungs = dict(RUNGS)
     for spec in a.rung:
@@ -360,13 +375,21 @@ def main():
         lines.append("")
     if a.choose:
         cands = a.choose.split(",")
-        lines.append("### Leave-one-set-out choice (score: mean over classes of (3D mod + BEV mod + CD AP) / 3)\n")
+        lines.append("### Leave-one-set-out choice (score: mean over classes of (3D mod + BEV mod + CD AP) / 3"
+                     + (")\n" if a.no_stable else "; stability rule)\n"))
         lines.append("| held out | chosen on the others | held-out score | reference's | gain |")
         lines.append("|---|---|---:|---:|---:|")
         for held in sets:
             train = [s for s in sets if s != held]
             tr = {n: set_score(score_set(a.data, train, os.path.join(work, n))) for n in cands}
-            best = max(cands, key=lambda n: (tr[n] if tr[n] is not None else -1, -cands.index(n)))
+            ok = set(cands)
+            if not a.no_stable:  # the stability rule of crossval.py: not below the reference on any
+                for t in train:  # leave-one-more-out subset of the training sets
+                    sub = [x for x in train if x != t]
+                    sc = {n: set_score(score_set(a.data, sub, os.path.join(work, n))) for n in cands}
+                    ok = {n for n in ok if n == cands[0] or (sc[n] or 0.0) >= (sc[cands[0]] or 0.0)}
+            best = max(sorted(ok, key=cands.index),
+                       key=lambda n: (tr[n] if tr[n] is not None else -1, -cands.index(n)))
             hs, hr = set_score(res[best][held]), set_score(res[cands[0]][held])
             lines.append(f"| {held} | {best} | {fmt(hs)} | {fmt(hr)} | "
                          f"{fmt(None if hs is None or hr is None else hs - hr)} |")
