@@ -35,7 +35,7 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->ground_radius_m = 1.0f;
     cfg->max_range_m = 80.0f;
     cfg->dup_shrink = 0.9f;
-    cfg->score_scale = 0.5f;
+    cfg->score_scale = 1.0f; /* 0.5 before issue 16: docs/stages/add.md */
     cfg->max_points = 512;
     cfg->min_points = 3;
     cfg->n_yaw = 12;
