@@ -79,166 +79,328 @@ good_status_t good_ground_init(good_ground_state_t *st, const good_ground_config
     return GOOD_OK;
 }
 
-/* Phase 1, one pass over the points: the two lowest heights per cell, kept as interleaved pairs in
- * lo1..lo2 (one cache line per point instead of two) and updated without branches:
- * lo_b = min(lo_b, max(lo_a, z)), lo_a = min(lo_a, z); then z = the second lowest (or the lowest). */
-static void cell_lows(good_ground_state_t *st, const float *pts, size_t n_pts, size_t stride)
+/* The cells that hold points: columns [x0, x1), rows [y0, y1) (empty when x0 >= x1). Every later phase
+ * works inside this box, or inside it grown by the fill reach: the cells beyond get the plane. */
+typedef struct ground_box {
+    int x0, x1, y0, y1;
+} ground_box_t;
+
+/* Distances of the fill are small integers kept in bytes (character type: may alias the float
+ * workspace); any distance beyond fill_passes (<= 64) only has to stay beyond it. */
+#define GROUND_FAR 255
+
+/* Same expression as good_plane_z (bitwise equal), inlined: the fill writes it for most cells. */
+static float plane_at(const good_ground_config_t *c, int x, float cy)
+{
+    const float cx = c->x_min + ((float)x + 0.5f) * c->cell_m;
+    return c->plane[0] + (c->plane[1] * cx) + (c->plane[2] * cy);
+}
+
+/* Points per block of phase 1: their cell offsets are computed first (a loop without stores to the
+ * grid: vectorisable), then applied. */
+#define GROUND_BLOCK 128u
+
+/* Phase 1a, one block of points: per point the offset of its pair in lo1 (even), or 1 for a point outside
+ * the area or the height band (applied to cell 0 as +inf: no change), and the box and the counts; no
+ * branch, no store to the grid: vectorisable. */
+static void block_offsets(const good_ground_state_t *st, const float *pts, size_t m, size_t stride,
+                          uint32_t *off, ground_box_t *box, uint32_t *used, uint32_t *rejected)
 {
     const good_ground_config_t *c = st->cfg;
-    const size_t n = (size_t)st->nx * st->ny;
     const float inv = 1.0f / c->cell_m;
-    float *lo = st->lo1; /* 2 n floats: lo1 and lo2 are contiguous */
     const float fnx = (float)st->nx, fny = (float)st->ny;
     /* locals: the points are floats, and so are the config fields (aliasing) */
     const float x0 = c->x_min, y0 = c->y_min, zlo = c->z_min, zhi = c->z_max;
-    const size_t nxs = st->nx;
+    const uint16_t nx16 = st->nx;
+    const int nxi = (int)st->nx, nyi = (int)st->ny;
+    int bx0 = box->x0, bx1 = box->x1, by0 = box->y0, by1 = box->y1;
+    uint32_t u = 0, r = 0;
+    size_t j;
+    for (j = 0; j < m; j++) {
+        const float *p = pts + j * stride;
+        const float z = p[2];
+        const float fx = (p[0] - x0) * inv, fy = (p[1] - y0) * inv;
+        /* outside the area or the height band; NaN fails every comparison */
+        const int ok = (fx >= 0.0f) & (fy >= 0.0f) & (fx < fnx) & (fy < fny) & (z >= zlo) & (z <= zhi);
+        const int ix = (int)(ok ? fx : 0.0f), iy = (int)(ok ? fy : 0.0f); /* floor: >= 0 */
+        const int lx = ok ? ix : nxi, hx = ok ? ix + 1 : 0, ly = ok ? iy : nyi, hy = ok ? iy + 1 : 0;
+        /* 16 x 16 -> 32 bit multiply (SSE2 has it; not 32 x 32) */
+        off[j] = ok ? 2u * ((uint32_t)(uint16_t)iy * nx16 + (uint32_t)ix) : 1u;
+        bx0 = lx < bx0 ? lx : bx0; /* min / max reductions */
+        bx1 = hx > bx1 ? hx : bx1;
+        by0 = ly < by0 ? ly : by0;
+        by1 = hy > by1 ? hy : by1;
+        u += (uint32_t)ok;
+        r += (uint32_t)(!isfinite(p[0]) | !isfinite(p[1]) | !isfinite(z));
+    }
+    box->x0 = bx0;
+    box->x1 = bx1;
+    box->y0 = by0;
+    box->y1 = by1;
+    *used += u;
+    *rejected += r;
+}
+
+/* Phase 1, one pass over the points: the two lowest heights per cell, kept as interleaved pairs in
+ * lo1..lo2 (one cache line per point instead of two) and updated without branches:
+ * lo_b = min(lo_b, max(lo_a, z)), lo_a = min(lo_a, z). The first and the second half of the scan are
+ * applied in turn, so that a run of points in one cell (a near ring: tens of points per cell) is two
+ * chains of stores, not one; the two lowest of a cell do not depend on the order. */
+static void cell_lows(good_ground_state_t *st, const float *pts, size_t n_pts, size_t stride, ground_box_t *box)
+{
+    const size_t n = (size_t)st->nx * st->ny, h1 = n_pts - n_pts / 2u, half = GROUND_BLOCK / 2u;
+    float *lo = st->lo1; /* 2 n floats: lo1 and lo2 are contiguous */
+    uint32_t off[GROUND_BLOCK]; /* the first half's block, then the second's */
     uint32_t used = 0, rejected = 0;
-    size_t i;
+    size_t i, j;
     for (i = 0; i < 2u * n; i++) {
         lo[i] = INFINITY;
     }
-    for (i = 0; i < n_pts; i++) {
-        const float *p = pts + i * stride;
-        const float z = p[2];
-        const float fx = (p[0] - x0) * inv, fy = (p[1] - y0) * inv;
-        size_t k;
-        if (!(fx >= 0.0f && fy >= 0.0f && fx < fnx && fy < fny && z >= zlo && z <= zhi)) {
-            /* outside the area or the height band; NaN fails every comparison */
-            if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(z)) {
-                rejected++;
+    box->x0 = (int)st->nx;
+    box->x1 = 0;
+    box->y0 = (int)st->ny;
+    box->y1 = 0;
+    for (i = 0; i < h1; i += half) {
+        const size_t ma = h1 - i < half ? h1 - i : half; /* the second half is as long or one shorter */
+        const size_t mb = n_pts - h1 > i ? (n_pts - h1 - i < half ? n_pts - h1 - i : half) : 0u;
+        const float *pa = pts + i * stride, *pb = pts + (h1 + i) * stride;
+        if (stride == 4u) { /* the usual layout (x y z intensity): a constant stride vectorises */
+            block_offsets(st, pa, ma, 4u, off, box, &used, &rejected);
+            block_offsets(st, pb, mb, 4u, off + half, box, &used, &rejected);
+        } else {
+            block_offsets(st, pa, ma, stride, off, box, &used, &rejected);
+            block_offsets(st, pb, mb, stride, off + half, box, &used, &rejected);
+        }
+        for (j = 0; j < ma; j++) {
+            const uint32_t oa = off[j], ob = j < mb ? off[half + j] : 1u; /* 1: no point (idle) */
+            float *ca = lo + (oa & ~1u), *cb = lo + (ob & ~1u);
+            const float za = (oa & 1u) != 0u ? INFINITY : pa[j * stride + 2u];
+            const float zb = (ob & 1u) != 0u ? INFINITY : pb[j * stride + 2u];
+            {
+                const float a = ca[0], b = ca[1], hi = a > za ? a : za; /* never NaN: +inf for the rest */
+                ca[1] = b < hi ? b : hi;
+                ca[0] = a < za ? a : za;
             }
-            continue;
+            {
+                const float a = cb[0], b = cb[1], hi = a > zb ? a : zb;
+                cb[1] = b < hi ? b : hi;
+                cb[0] = a < zb ? a : zb;
+            }
         }
-        k = 2u * ((size_t)fy * nxs + (size_t)fx);
-        {
-            const float a = lo[k], b = lo[k + 1u];
-            const float hi = a > z ? a : z; /* all finite here: plain compares (minss / maxss) */
-            lo[k + 1u] = b < hi ? b : hi;
-            lo[k] = a < z ? a : z;
-        }
-        used++;
     }
     st->n_points_used = used;
     st->n_points_rejected = rejected;
-    for (i = 0; i < n; i++) {
-        const float a = lo[2u * i], b = lo[2u * i + 1u];
-        st->z[i] = isfinite(b) ? b : isfinite(a) ? a : NAN;
+}
+
+/* z of the cells of rect: inside box the second lowest height (or the lowest), NaN elsewhere. */
+static void cell_z(good_ground_state_t *st, const ground_box_t *box, const ground_box_t *rect)
+{
+    const size_t nx = st->nx;
+    int x, y;
+    for (y = rect->y0; y < rect->y1; y++) {
+        float *z = st->z + (size_t)y * nx;
+        const float *lo = st->lo1 + 2u * (size_t)y * nx;
+        const bool in_rows = y >= box->y0 && y < box->y1;
+        for (x = rect->x0; x < rect->x1; x++) {
+            const float a = lo[2 * x], b = lo[2 * x + 1];
+            z[x] = !in_rows || x < box->x0 || x >= box->x1 ? NAN : isfinite(b) ? b : isfinite(a) ? a : NAN;
+        }
     }
 }
 
+/* out[x] = min(in[x - b], in[x], in[x + b]) over the columns [x0, x1), a neighbour outside taken at the
+ * nearest edge: in[] holds minima of radius a >= (b - 1) / 2 clipped to [x0, x1), and the edge cell's
+ * window covers what the missing neighbour's did inside [x0, x1) without reaching past the new radius. */
+static void row_min3(const float *in, float *out, int x0, int x1, int b)
+{
+    int x;
+    for (x = x0; x < x1; x++) {
+        const int xl = x - b < x0 ? x0 : x - b, xr = x + b >= x1 ? x1 - 1 : x + b;
+        if (xl == x - b && xr == x + b) {
+            break; /* the interior: below */
+        }
+        out[x] = in[xl] < in[x] ? in[xl] : in[x];
+        out[x] = in[xr] < out[x] ? in[xr] : out[x];
+    }
+    for (; x + b < x1; x++) { /* contiguous, vectorisable */
+        const float l = in[x - b], m = in[x], r = in[x + b];
+        const float lm = l < m ? l : m;
+        out[x] = r < lm ? r : lm;
+    }
+    for (; x < x1; x++) {
+        const int xl = x - b < x0 ? x0 : x - b, xr = x1 - 1;
+        out[x] = in[xl] < in[x] ? in[xl] : in[x];
+        out[x] = in[xr] < out[x] ? in[xr] : out[x];
+    }
+}
+
+/* The shifts that grow a minimum's radius from 0 to rad, by 3-way minima of shifted copies: a radius a
+ * becomes a + b with b <= 2a + 1 (the three windows touch); returns their count (at most 5 for 16). */
+static int min_shifts(int rad, int shift[8])
+{
+    int a = 0, k = 0;
+    while (a < rad && k < 8) {
+        const int b = 2 * a + 1 < rad - a ? 2 * a + 1 : rad - a;
+        shift[k++] = b;
+        a += b;
+    }
+    return k;
+}
+
 /* Phase 2: clear cells that stand above the lowest cell of their (2r+1)^2 neighbourhood more than the
- * slope allows (no ground return under a car roof, a wall, a bush). Separable minimum: rows into lo1,
- * columns into lo2 (the raw lows are no longer needed). */
-static void clear_steep(good_ground_state_t *st)
+ * slope allows (no ground return under a car roof, a wall, a bush). Separable minimum over the box
+ * (cells outside it have no ground), each way in a few 3-way minima of shifted copies (radius 1, then
+ * 4, ...: two passes for the default 4): rows into lo1 (lo2 for the passes before the last), columns
+ * between lo1 and lo2, the last column pass compared with z directly. Minima are exact: the same
+ * cells are cleared as with any other order. */
+static void clear_steep(good_ground_state_t *st, const ground_box_t *box)
 {
     const good_ground_config_t *c = st->cfg;
-    const size_t n = (size_t)st->nx * st->ny;
     const int rad = (int)c->clear_radius_cells;
     const float lim = c->step_tol_m + c->max_slope * (float)rad * c->cell_m;
-    const int nx = (int)st->nx, ny = (int)st->ny;
-    int x, y, d;
-    size_t i;
-    for (y = 0; y < ny; y++) { /* shifted whole-row minima: contiguous, vectorisable */
-        const float *row = st->z + (size_t)y * (size_t)nx;
-        float *out = st->lo1 + (size_t)y * (size_t)nx;
-        for (x = 0; x < nx; x++) {
-            out[x] = row[x] < INFINITY ? row[x] : INFINITY; /* NaN (no ground) -> +inf */
+    const size_t nx = st->nx;
+    const int x0 = box->x0, x1 = box->x1, y0 = box->y0, y1 = box->y1;
+    int shift[8], n_shift, x, y, k;
+    const float *in;
+    float *buf[2];
+    if (x0 >= x1) {
+        return;
+    }
+    n_shift = min_shifts(rad, shift);
+    for (y = y0; y < y1; y++) {
+        const float *row = st->z + (size_t)y * nx;
+        float *t = st->lo2 + (size_t)y * nx, *r = st->lo1 + (size_t)y * nx;
+        float *from = n_shift % 2 == 0 ? r : t, *to = n_shift % 2 == 0 ? t : r; /* ends in lo1 */
+        for (x = x0; x < x1; x++) {
+            from[x] = row[x] < INFINITY ? row[x] : INFINITY; /* NaN (no ground) -> +inf */
         }
-        for (d = 1; d <= rad && d < nx; d++) {
-            for (x = 0; x + d < nx; x++) { /* right neighbour d away */
-                const float v = row[x + d];
-                out[x] = v < out[x] ? v : out[x]; /* NaN compares false: skipped */
-            }
-            for (x = d; x < nx; x++) { /* left neighbour */
-                const float v = row[x - d];
-                out[x] = v < out[x] ? v : out[x];
-            }
+        for (k = 0; k < n_shift; k++) {
+            float *tmp;
+            row_min3(from, to, x0, x1, shift[k]);
+            tmp = from;
+            from = to;
+            to = tmp;
         }
     }
-    for (y = 0; y < ny; y++) {
-        const int lo_y = y - rad < 0 ? 0 : y - rad, hi_y = y + rad >= ny ? ny - 1 : y + rad;
-        float *out = st->lo2 + (size_t)y * (size_t)nx;
-        for (x = 0; x < nx; x++) {
-            out[x] = INFINITY;
-        }
-        for (d = lo_y; d <= hi_y; d++) { /* row by row: contiguous, vectorisable */
-            const float *in = st->lo1 + (size_t)d * (size_t)nx;
-            for (x = 0; x < nx; x++) {
-                out[x] = in[x] < out[x] ? in[x] : out[x];
+    /* columns: whole row segments at once (contiguous, vectorisable) */
+    buf[0] = st->lo1;
+    buf[1] = st->lo2;
+    for (k = 0; k < n_shift; k++) {
+        const int b = shift[k];
+        in = buf[k % 2];
+        for (y = y0; y < y1; y++) {
+            const float *mid = in + (size_t)y * nx;
+            /* a neighbour row outside the box: the box's edge row (row_min3) */
+            const float *up = in + (size_t)(y - b >= y0 ? y - b : y0) * nx;
+            const float *dn = in + (size_t)(y + b < y1 ? y + b : y1 - 1) * nx;
+            if (k + 1 < n_shift) {
+                float *out = buf[(k + 1) % 2] + (size_t)y * nx;
+                for (x = x0; x < x1; x++) {
+                    float m = mid[x];
+                    m = up[x] < m ? up[x] : m;
+                    out[x] = dn[x] < m ? dn[x] : m;
+                }
+            } else {
+                float *z = st->z + (size_t)y * nx;
+                for (x = x0; x < x1; x++) {
+                    float m = mid[x];
+                    m = up[x] < m ? up[x] : m;
+                    m = dn[x] < m ? dn[x] : m;
+                    z[x] = z[x] - m > lim ? NAN : z[x]; /* NaN stays NaN */
+                }
             }
-        }
-    }
-    for (i = 0; i < n; i++) {
-        if (st->z[i] - st->lo2[i] > lim) {
-            st->z[i] = NAN;
         }
     }
 }
 
 /* Phase 3, bounded fill: every empty cell takes the value of its nearest cell with ground (city-block
- * distance, two sweeps), up to fill_passes cells away; beyond, the plane. lo1 holds the distance, lo2
- * the value. */
-static void fill_empty(good_ground_state_t *st)
+ * distance, two sweeps), up to fill_passes cells away; beyond, the plane. Only the rectangle rect (the
+ * box grown by fill_passes) can be within reach: the sweeps stay in it (the distances inside a
+ * rectangle are the grid's) and every cell outside gets the plane. Per cell the candidates are its own
+ * value, the one before it in the row and the one from the row before, in this order of preference on a
+ * tie (the order of the two sweeps' comparisons): key = 4 distance + rank, and the row's chain (the only
+ * serial part) is one add, one compare and one select per cell. lo1 holds the distances (bytes), lo2
+ * the values; the backward sweep writes z. */
+static void fill_empty(good_ground_state_t *st, const ground_box_t *rect)
 {
     const good_ground_config_t *c = st->cfg;
-    const size_t n = (size_t)st->nx * st->ny;
     const int nx = (int)st->nx, ny = (int)st->ny;
-    const float dmax = (float)c->fill_passes;
+    const int dmax = (int)c->fill_passes;
+    const int X0 = rect->x0, X1 = rect->x1, Y0 = rect->y0, Y1 = rect->y1;
+    uint8_t *dist = (uint8_t *)(void *)st->lo1;
+    float *val = st->lo2;
     int x, y;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        const bool known = !isnan(st->z[i]);
-        st->lo1[i] = known ? 0.0f : INFINITY;
-        st->lo2[i] = known ? st->z[i] : 0.0f;
-    }
-    for (y = 0; y < ny; y++) { /* forward: from the left and from above */
-        for (x = 0; x < nx; x++) {
+    for (y = Y0; y < Y1; y++) { /* forward: from the left and from above */
+        int dl = 1 << 20;        /* nothing left of the rectangle */
+        float vl = 0.0f;
+        for (x = X0; x < X1; x++) {
             const size_t k = (size_t)y * (size_t)nx + (size_t)x;
-            if (x > 0 && st->lo1[k - 1] + 1.0f < st->lo1[k]) {
-                st->lo1[k] = st->lo1[k - 1] + 1.0f;
-                st->lo2[k] = st->lo2[k - 1];
-            }
-            if (y > 0 && st->lo1[k - (size_t)nx] + 1.0f < st->lo1[k]) {
-                st->lo1[k] = st->lo1[k - (size_t)nx] + 1.0f;
-                st->lo2[k] = st->lo2[k - (size_t)nx];
-            }
+            const float zo = st->z[k];
+            const int od = isnan(zo) ? GROUND_FAR : 0;
+            const int ud = y > Y0 ? (int)dist[k - (size_t)nx] + 1 : 1 << 20;
+            const float uv = y > Y0 ? val[k - (size_t)nx] : 0.0f;
+            const bool up = ud < od; /* own value first on a tie */
+            const int mkey = up ? 4 * ud + 2 : 4 * od, md = up ? ud : od;
+            const float mv = up ? uv : zo;
+            const bool left = 4 * dl + 5 < mkey; /* the left neighbour's key: 4 (dl + 1) + 1 */
+            dl = left ? dl + 1 : md;
+            vl = left ? vl : mv;
+            dist[k] = (uint8_t)(dl < GROUND_FAR ? dl : GROUND_FAR);
+            val[k] = vl;
         }
     }
-    for (y = ny - 1; y >= 0; y--) { /* backward: from the right and from below */
-        for (x = nx - 1; x >= 0; x--) {
-            const size_t k = (size_t)y * (size_t)nx + (size_t)x;
-            if (x + 1 < nx && st->lo1[k + 1] + 1.0f < st->lo1[k]) {
-                st->lo1[k] = st->lo1[k + 1] + 1.0f;
-                st->lo2[k] = st->lo2[k + 1];
-            }
-            if (y + 1 < ny && st->lo1[k + (size_t)nx] + 1.0f < st->lo1[k]) {
-                st->lo1[k] = st->lo1[k + (size_t)nx] + 1.0f;
-                st->lo2[k] = st->lo2[k + (size_t)nx];
-            }
-        }
-    }
-    /* filled within reach: the nearest value; beyond: the plane */
-    for (y = 0; y < ny; y++) {
+    for (y = Y1 - 1; y >= Y0; y--) { /* backward: from the right and from below; writes z */
         const float cy = c->y_min + ((float)y + 0.5f) * c->cell_m;
-        for (x = 0; x < nx; x++) {
+        int dr = 1 << 20;
+        float vr = 0.0f;
+        for (x = X1 - 1; x >= X0; x--) {
             const size_t k = (size_t)y * (size_t)nx + (size_t)x;
-            if (!isnan(st->z[k])) {
-                continue;
-            }
-            st->z[k] = st->lo1[k] <= dmax ? st->lo2[k]
-                                           : good_plane_z(c->plane, c->x_min + ((float)x + 0.5f) * c->cell_m, cy);
+            const int od = dist[k];
+            const int dd = y + 1 < Y1 ? (int)dist[k + (size_t)nx] + 1 : 1 << 20;
+            const float dv = y + 1 < Y1 ? val[k + (size_t)nx] : 0.0f;
+            const bool down = dd < od;
+            const int mkey = down ? 4 * dd + 2 : 4 * od, md = down ? dd : od;
+            const float mv = down ? dv : val[k];
+            const bool right = 4 * dr + 5 < mkey;
+            dr = right ? dr + 1 : md;
+            vr = right ? vr : mv;
+            dist[k] = (uint8_t)(dr < GROUND_FAR ? dr : GROUND_FAR);
+            val[k] = vr;
+            st->z[k] = dr <= dmax ? vr : plane_at(c, x, cy); /* filled within reach: the nearest value */
+        }
+    }
+    for (y = 0; y < ny; y++) { /* beyond reach: the plane */
+        const float cy = c->y_min + ((float)y + 0.5f) * c->cell_m;
+        float *z = st->z + (size_t)y * (size_t)nx;
+        const bool in_rows = y >= Y0 && y < Y1;
+        for (x = 0; x < (in_rows ? X0 : nx); x++) {
+            z[x] = plane_at(c, x, cy);
+        }
+        for (x = in_rows ? X1 : nx; x < nx; x++) {
+            z[x] = plane_at(c, x, cy);
         }
     }
 }
 
 good_status_t good_ground_step(good_ground_state_t *st, const float *pts, size_t n_pts, size_t stride)
 {
+    ground_box_t box, rect;
+    int grow;
     GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL, GOOD_ERR_INVAL);
     GOOD_ASSERT_OR_RETURN((pts != NULL || n_pts == 0u) && stride >= 3u, GOOD_ERR_INVAL);
     st->n_points_used = st->n_points_rejected = 0;
-    cell_lows(st, pts, n_pts, stride); /* the two lowest heights per cell */
-    clear_steep(st);                   /* cells above the slope limit cleared */
-    fill_empty(st);                    /* empty cells from their nearest ground cell, or the plane */
+    cell_lows(st, pts, n_pts, stride, &box); /* the two lowest heights per cell */
+    grow = (int)st->cfg->fill_passes;
+    rect.x0 = box.x0 - grow < 0 ? 0 : box.x0 - grow;
+    rect.x1 = box.x1 + grow > (int)st->nx ? (int)st->nx : box.x1 + grow;
+    rect.y0 = box.y0 - grow < 0 ? 0 : box.y0 - grow;
+    rect.y1 = box.y1 + grow > (int)st->ny ? (int)st->ny : box.y1 + grow;
+    if (box.x0 >= box.x1) {
+        rect.x0 = rect.x1 = rect.y0 = rect.y1 = 0;
+    }
+    cell_z(st, &box, &rect); /* z over the rectangle: NaN outside the box */
+    clear_steep(st, &box);   /* cells above the slope limit cleared */
+    fill_empty(st, &rect);   /* empty cells from their nearest ground cell, or the plane */
     return GOOD_OK;
 }
 
