@@ -3,16 +3,18 @@
  * good-bench-add: the ground grid and the add stage on the KITTI frames that
  * have LiDAR (a benchmark that prints figures, not a test).
  *
- *   good-bench-add --root DIR [--seq 0001] [--passes 5]
+ *   good-bench-add --root DIR [--seq 0001,0000] [--passes 5]
  *
- * Loads the sequence's scans and detections, then per pass runs the whole
- * fuser on every frame with a scan, taking the ground and add timings from
- * the fuser's own clock. In the same run, per scan: one streaming read (the
- * sum of every float of the scan in 8 independent sums: the memory floor of
- * any per-point pass),
+ * Per sequence of the list (default: 0001, whose 31 scans are full 64-beam
+ * ones, then 0000, whose 154 are reduced to the camera's view): loads its
+ * scans and detections, then per pass runs the whole fuser on every frame
+ * with a scan, taking the ground and add timings from the fuser's own clock.
+ * In the same run, per scan: one streaming read (the sum of every float of
+ * the scan in 8 independent sums: the memory floor of any per-point pass),
  * and the ground grid alone (good_ground_step). Prints ms per scan, us per
  * add candidate (candidates = cuboids built: added + duplicate + horizon +
- * too few points) and per frame, and the ratios to the streaming read.
+ * too few points) and per frame, and the ratios to the streaming read; last,
+ * one line with the grid / streaming read ratio of every sequence.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -32,40 +34,32 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-int main(int argc, char **argv)
+/* One sequence: prints its table; *ratio = grid alone / streaming read, *kinds = "31 velodyne". */
+static int bench_seq(const char *root, const char *seq, int passes, double *ratio, char *kinds, size_t kinds_len)
 {
-    const char *root = NULL, *seq = "0001";
     static good_fuser_t fuser;
     static good_fuser_config_t cfg;
     static good_object_t objs[GOOD_MAX_OBJECTS];
     kitti_seq_t ks;
-    float *scans[64];
-    long n_pts[64];
-    int frames[64], n_scans = 0, n_reduced = 0, passes = 5, i, p;
-    size_t cap = 0, ws_bytes;
-    void *ws = NULL;
+    float **scans;
+    long *n_pts;
+    int *frames, n_scans = 0, n_reduced = 0, i, p;
+    size_t ws_bytes;
+    void *ws = NULL, *gws = NULL;
     double t_read = 0.0, t_grid = 0.0, sink = 0.0, pts_total = 0.0;
     double us_ground = 0.0, us_add = 0.0, n_cand = 0.0, n_add_frames = 0.0;
     good_ground_state_t gs;
-    void *gws;
 
-    for (i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--root") == 0) root = argv[i + 1];
-        else if (strcmp(argv[i], "--seq") == 0) seq = argv[i + 1];
-        else if (strcmp(argv[i], "--passes") == 0) passes = atoi(argv[i + 1]);
-        else {
-            fprintf(stderr, "good-bench-add: unknown argument %s\n", argv[i]);
-            return 2;
-        }
-    }
-    if (root == NULL || passes < 1) {
-        fputs("usage: good-bench-add --root DIR [--seq 0001] [--passes 5]\n", stderr);
-        return 2;
-    }
     if (kitti_seq_load(root, seq, "pointrcnn", "rrc", &ks) != 0) {
         return 1;
     }
-    for (i = 0; i < ks.n_frames && n_scans < 64; i++) {
+    scans = calloc((size_t)ks.n_frames + 1u, sizeof *scans);
+    n_pts = calloc((size_t)ks.n_frames + 1u, sizeof *n_pts);
+    frames = calloc((size_t)ks.n_frames + 1u, sizeof *frames);
+    if (scans == NULL || n_pts == NULL || frames == NULL) {
+        return 1;
+    }
+    for (i = 0; i < ks.n_frames; i++) {
         char path[4096];
         float *buf = NULL;
         size_t c = 0;
@@ -80,7 +74,6 @@ int main(int argc, char **argv)
         frames[n_scans++] = i;
         pts_total += (double)n;
     }
-    (void)cap;
     if (n_scans == 0) {
         fprintf(stderr, "good-bench-add: no scans under %s/training/velodyne[_reduced]/%s\n", root, seq);
         return 1;
@@ -146,16 +139,59 @@ int main(int argc, char **argv)
                us_ground / n_add_frames / 1e3 / read_ms);
         printf("| add stage per frame (collect + build + duplicates) | %.3f ms | %.1f |\n",
                us_add / n_add_frames / 1e3, us_add / n_add_frames / 1e3 / read_ms);
-        printf("add: %.1f candidates per frame, %.1f us per candidate (the frame's add time / its candidates)\n",
+        printf("add: %.1f candidates per frame, %.1f us per candidate (the frame's add time / its candidates)\n\n",
                n_cand / n_add_frames, n_cand > 0 ? us_add / n_cand : 0.0);
         fprintf(stderr, "(%g)\n", sink);
+        *ratio = grid_ms / read_ms;
+        (void)snprintf(kinds, kinds_len, "%d %s scans, grid %.3f ms, read %.3f ms", n_scans,
+                       n_reduced == n_scans ? "reduced" : n_reduced == 0 ? "full" : "mixed", grid_ms, read_ms);
     }
     for (i = 0; i < n_scans; i++) {
         free(scans[i]);
     }
+    free(scans);
+    free(n_pts);
+    free(frames);
     free(ws);
     free(gws);
     good_fuser_deinit(&fuser);
     kitti_seq_free(&ks);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *root = NULL, *seqs = "0001,0000";
+    char list[256], kinds[16][96];
+    double ratio[16];
+    const char *name[16];
+    int passes = 5, i, n_seq = 0;
+    char *tok, *save = NULL;
+
+    for (i = 1; i + 1 < argc; i += 2) {
+        if (strcmp(argv[i], "--root") == 0) root = argv[i + 1];
+        else if (strcmp(argv[i], "--seq") == 0) seqs = argv[i + 1];
+        else if (strcmp(argv[i], "--passes") == 0) passes = atoi(argv[i + 1]);
+        else {
+            fprintf(stderr, "good-bench-add: unknown argument %s\n", argv[i]);
+            return 2;
+        }
+    }
+    if (root == NULL || passes < 1 || strlen(seqs) >= sizeof list) {
+        fputs("usage: good-bench-add --root DIR [--seq 0001,0000] [--passes 5]\n", stderr);
+        return 2;
+    }
+    (void)strcpy(list, seqs);
+    for (tok = strtok_r(list, ",", &save); tok != NULL && n_seq < 16; tok = strtok_r(NULL, ",", &save)) {
+        if (bench_seq(root, tok, passes, &ratio[n_seq], kinds[n_seq], sizeof kinds[n_seq]) != 0) {
+            return 1;
+        }
+        name[n_seq++] = tok;
+    }
+    printf("ground grid alone / streaming read:");
+    for (i = 0; i < n_seq; i++) {
+        printf("%s %s (%s) %.1fx", i > 0 ? ";" : "", name[i], kinds[i], ratio[i]);
+    }
+    printf("\n");
     return 0;
 }
