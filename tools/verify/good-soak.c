@@ -65,6 +65,8 @@ typedef struct soak_seq {
     size_t *n_pts;  /* per frame: its points */
     double *t_min, *t_max; /* --worst: per frame, fuser + tracker time over the passes (s) */
     uint32_t *evals, *n_out; /* --worst: per frame, refine evaluations and objects (last pass) */
+    int64_t *t_ground, *t_add; /* --worst: per frame, the ground and add stage times of the fastest pass (us) */
+    char *kind;     /* per frame: 'f' full scan (velodyne/), 'r' reduced (velodyne_reduced/), 0 none */
 } soak_seq_t;
 
 typedef struct worst_row {
@@ -270,17 +272,19 @@ int main(int argc, char **argv)
         }
         q->scan = calloc((size_t)q->ks.n_frames + 1u, sizeof *q->scan);
         q->n_pts = calloc((size_t)q->ks.n_frames + 1u, sizeof *q->n_pts);
-        if (q->scan == NULL || q->n_pts == NULL) {
+        q->kind = calloc((size_t)q->ks.n_frames + 1u, 1u);
+        if (q->scan == NULL || q->n_pts == NULL || q->kind == NULL) {
             return 1;
         }
         for (f = 0; scans && f < q->ks.n_frames; f++) {
             char path[4096];
             size_t cap = 0;
             long np;
-            np = kitti_scan_path(root, q->name, f, path, sizeof path) != NULL ? kitti_read_scan(path, &q->scan[f], &cap)
-                                                                              : -1;
+            const char *kind = kitti_scan_path(root, q->name, f, path, sizeof path);
+            np = kind != NULL ? kitti_read_scan(path, &q->scan[f], &cap) : -1;
             if (np >= 0) {
                 q->n_pts[f] = (size_t)np;
+                q->kind[f] = kind[8] != '\0' ? 'r' : 'f'; /* "velodyne_reduced" or "velodyne" */
                 n_scans++;
             } else {
                 free(q->scan[f]);
@@ -294,7 +298,10 @@ int main(int argc, char **argv)
             q->t_max = calloc(nf, sizeof *q->t_max);
             q->evals = calloc(nf, sizeof *q->evals);
             q->n_out = calloc(nf, sizeof *q->n_out);
-            if (q->t_min == NULL || q->t_max == NULL || q->evals == NULL || q->n_out == NULL) {
+            q->t_ground = calloc(nf, sizeof *q->t_ground);
+            q->t_add = calloc(nf, sizeof *q->t_add);
+            if (q->t_min == NULL || q->t_max == NULL || q->evals == NULL || q->n_out == NULL || q->t_ground == NULL ||
+                q->t_add == NULL) {
                 return 1;
             }
             for (f = 0; f < q->ks.n_frames; f++) q->t_min[f] = 1e30;
@@ -381,7 +388,11 @@ int main(int argc, char **argv)
                 c = good_heap_guard_end();
                 if (worst > 0) {
                     tf = now_s() - tf;
-                    if (tf < q->t_min[f]) q->t_min[f] = tf;
+                    if (tf < q->t_min[f]) {
+                        q->t_min[f] = tf;
+                        q->t_ground[f] = fs.t_ground_us;
+                        q->t_add[f] = fs.t_add_us;
+                    }
                     if (tf > q->t_max[f]) q->t_max[f] = tf;
                     q->evals[f] = fs.refine_evals;
                     q->n_out[f] = (uint32_t)no;
@@ -471,6 +482,26 @@ int main(int argc, char **argv)
                    1e6 * q->t_min[f], 1e6 * q->t_max[f], q->ks.off3[f + 1] - q->ks.off3[f],
                    q->ks.off2[f + 1] - q->ks.off2[f], q->n_pts[f], q->evals[f], q->n_out[f]);
         }
+        { /* the worst frame of each scan kind, with the ground and add stages' share (fastest pass) */
+            static const char kinds[3] = {'f', 'r', 0};
+            static const char *const names[3] = {"a full scan (velodyne/)", "a reduced scan (velodyne_reduced/)",
+                                                 "no scan"};
+            int j;
+            for (j = 0; j < 3; j++) {
+                for (k = 0; k < n; k++) {
+                    const soak_seq_t *q = &seqs[rows[k].seq];
+                    const int f = rows[k].frame;
+                    if (q->kind[f] == kinds[j]) {
+                        printf("worst frame with %s: %s %d, min %.1f us (ground %lld us, add %lld us), max %.1f us, "
+                               "%zu 3D, %zu 2D boxes, %zu points\n",
+                               names[j], q->name, f, 1e6 * q->t_min[f], (long long)q->t_ground[f],
+                               (long long)q->t_add[f], 1e6 * q->t_max[f], q->ks.off3[f + 1] - q->ks.off3[f],
+                               q->ks.off2[f + 1] - q->ks.off2[f], q->n_pts[f]);
+                        break;
+                    }
+                }
+            }
+        }
         free(rows);
     }
     for (i = 0; i < n_seq; i++) {
@@ -478,10 +509,13 @@ int main(int argc, char **argv)
         free(seqs[i].t_min);
         free(seqs[i].t_max);
         free(seqs[i].evals);
+        free(seqs[i].t_ground);
+        free(seqs[i].t_add);
         free(seqs[i].n_out);
         for (f = 0; f < seqs[i].ks.n_frames; f++) free(seqs[i].scan[f]);
         free(seqs[i].scan);
         free(seqs[i].n_pts);
+        free(seqs[i].kind);
         kitti_seq_free(&seqs[i].ks);
     }
     free(ws);

@@ -14,7 +14,8 @@
    the plugin tools/verify/qemu_insn.c (compiled here with cc): the guest (aarch64) instructions per frame.
 Each part prints its worst frames, with the frames with and without a LiDAR scan apart (KITTI has
 full scans for 0001 frames 0-30 and reduced ones for every frame of 0000
-and single frames of 0007 / 0009 / 0020 here)."""
+and single frames of 0007 / 0009 / 0020 here), and the worst frame with a full 64-beam scan on its own
+(native: with its ground and add stage times; with --aarch64: its aarch64 instructions)."""
 import argparse
 import glob
 import os
@@ -40,6 +41,12 @@ def soak(cmd_prefix, exe, root, extra):
 def worst_table(out):
     i = out.index("worst-case frames:")
     return out[i:].strip()
+
+
+def worst_of_kind(out, what="a full scan"):
+    """(seq, frame, line) of good-soak's 'worst frame with ...' line, or None."""
+    m = re.search(r"^worst frame with " + re.escape(what) + r" \S+: (\S+) (\d+), .*$", out, re.M)
+    return (m[1], int(m[2]), m[0]) if m else None
 
 
 def scan_kind(root, seq, frame):
@@ -70,6 +77,9 @@ def main():
     print(f"## 1. host, native ({a.passes} passes)\n")
     out, dt = soak([], exe, a.root, ["--passes", str(a.passes), "--worst", str(a.top), "--every", "1000"])
     print(worst_table(out), f"\n\n({dt:.0f} s)\n")
+    full = worst_of_kind(out)
+    if full:
+        print(f"**{full[2]}** (issue 16 target: under 1.5 ms on this host)\n")
     out, dt = soak([], exe, a.root, ["--passes", str(a.passes), "--worst", str(a.top), "--every", "1000",
                                      "--no-scans"])
     print("without the LiDAR scans (every frame as the 4,516 dev frames without one are):\n")
@@ -109,7 +119,9 @@ def main():
         total = sum(r[0] for r in rows)
         print(f"{len(rows)} frames, {total:,} instructions, mean {total / max(len(rows), 1):,.0f} per frame "
               f"({dt:.0f} s under valgrind)\n")
-        for title, sel in (("all frames", rows), ("frames without a scan", [r for r in rows if not has_scan(a.root, r[1], r[2])])):
+        for title, sel in (("all frames", rows),
+                           ("frames with a full scan", [r for r in rows if scan_kind(a.root, r[1], r[2]) == "full"]),
+                           ("frames without a scan", [r for r in rows if not has_scan(a.root, r[1], r[2])])):
             print(f"{title}:\n\n| rank | sequence | frame | instructions | scan |\n|---:|---|---:|---:|---|")
             for k, (ir, seq, fr) in enumerate(sel[:a.top]):
                 print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {scan_kind(a.root, seq, fr) or 'no'} |")
@@ -142,11 +154,19 @@ def main():
             print(f"(frame order unknown: {len(order)} frames under callgrind)")
             return 1
         arows = sorted(zip(counts, [o[0] for o in order], [o[1] for o in order]), reverse=True)
-        for title, sel in (("all frames", arows), ("frames without a scan", [r for r in arows if not has_scan(a.root, r[1], r[2])])):
+        for title, sel in (("all frames", arows),
+                           ("frames with a full scan", [r for r in arows if scan_kind(a.root, r[1], r[2]) == "full"]),
+                           ("frames without a scan", [r for r in arows if not has_scan(a.root, r[1], r[2])])):
             print(f"{title}:\n\n| rank | sequence | frame | aarch64 instructions | scan |\n|---:|---|---:|---:|---|")
             for k, (ir, seq, fr) in enumerate(sel[:a.top]):
                 print(f"| {k + 1} | {seq} | {fr} | {ir:,} | {scan_kind(a.root, seq, fr) or 'no'} |")
             print()
+        if full:
+            by_frame = {(seq, fr): ir for ir, seq, fr in arows}
+            ir = by_frame.get((full[0], full[1]))
+            if ir is not None:
+                print(f"**aarch64 instructions of the worst full-scan frame on the host ({full[0]} frame {full[1]}): "
+                      f"{ir:,}**\n")
     return 0
 
 
