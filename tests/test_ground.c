@@ -90,6 +90,47 @@ static void test_ground_bad_points_and_empty_scan(void **state)
     n = 0;
 }
 
+/* a one-cell grid, an odd point count, stride 3, points outside: the cell's second lowest height */
+static void test_ground_one_cell_odd_count_second_lowest(void **state)
+{
+    static const float pts[7 * 3] = {0.2f, 0.3f, -1.0f, 9.0f, 9.0f, -3.0f, 0.1f, 0.1f, -1.5f, 0.4f, 0.4f, -1.2f,
+                                     0.3f, 0.2f, 9.0f, NAN, 0.0f, 0.0f, 0.1f, 0.4f, -1.4f};
+    good_ground_config_t c;
+    good_ground_state_t st;
+    float ws[3];
+    (void)state;
+    good_ground_config_default(&c);
+    c.x_min = c.y_min = 0.0f;
+    c.x_max = c.y_max = c.cell_m = 0.5f;
+    assert_int_equal(good_ground_init(&st, &c, ws, sizeof ws), GOOD_OK);
+    assert_int_equal(good_ground_step(&st, pts, 7, 3), GOOD_OK);
+    assert_int_equal(st.n_points_used, 4);     /* (9, 9) outside, z 9 above the band, NaN */
+    assert_int_equal(st.n_points_rejected, 1);
+    good_assert_near_d(good_ground_z(&st, 0.25f, 0.25f), -1.4, 1e-6); /* -1.5 lowest, -1.4 second */
+}
+
+/* the cells next to the points' box are filled from it, the farther ones get the plane */
+static void test_ground_fill_beyond_box_then_plane(void **state)
+{
+    size_t n = 0;
+    int i, j;
+    (void)state;
+    for (i = 0; i < 10; i++) {
+        for (j = 0; j < 10; j++) { /* ground at -1.2 m over 20 <= x, y < 25 */
+            g_pts[4 * n + 0] = 20.0f + 0.5f * (float)i + 0.25f;
+            g_pts[4 * n + 1] = 20.0f + 0.5f * (float)j + 0.25f;
+            g_pts[4 * n + 2] = -1.2f;
+            n++;
+        }
+    }
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    good_assert_near_d(good_ground_z(&g_st, 22.0f, 22.0f), -1.2, 1e-6);
+    good_assert_near_d(good_ground_z(&g_st, 26.25f, 22.25f), -1.2, 1e-6);  /* 3 cells away: filled */
+    good_assert_near_d(good_ground_z(&g_st, 18.25f, 18.25f), -1.2, 1e-6);  /* 3 + 3 cells: filled */
+    good_assert_near_d(good_ground_z(&g_st, 30.25f, 22.25f), -1.73, 1e-6); /* 11 cells: the plane */
+    good_assert_near_d(good_ground_z(&g_st, -20.0f, -20.0f), -1.73, 1e-6);
+}
+
 static void test_ground_config_and_workspace(void **state)
 {
     good_ground_config_t c;
@@ -129,6 +170,8 @@ int main(void)
         cmocka_unit_test(test_ground_flat_and_box),
         cmocka_unit_test(test_ground_slope_followed),
         cmocka_unit_test(test_ground_bad_points_and_empty_scan),
+        cmocka_unit_test(test_ground_one_cell_odd_count_second_lowest),
+        cmocka_unit_test(test_ground_fill_beyond_box_then_plane),
         cmocka_unit_test(test_ground_config_and_workspace),
         cmocka_unit_test(test_ground_zero_heap),
     };
