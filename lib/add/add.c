@@ -35,7 +35,7 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->ground_radius_m = 1.0f;
     cfg->max_range_m = 80.0f;
     cfg->dup_shrink = 0.9f;
-    cfg->score_scale = 1.0f; /* 0.5 before issue 16: docs/stages/add.md */
+    cfg->score_scale = 0.5f; /* 1.0 raises centre-distance AP, lowers Car 3D / BEV AP (docs/stages/add.md) */
     cfg->max_points = 512;
     cfg->min_points = 3;
     cfg->n_yaw = 12;
@@ -45,7 +45,7 @@ void good_add_config_default(good_add_config_t *cfg)
     cfg->reseat_z = true;
     cfg->bottom_margin_px = 2.0f;
     cfg->trunc_quantile = 0.2f;
-    cfg->yaw_points = 0; /* 30 lowers the yaw error of added cars (14.7 -> 9.5 deg) but was not chosen by the folds */
+    cfg->yaw_points = 0; /* 30: yaw error of added cars 12.1 -> 6.4 deg, but Car / Cyclist 3D AP lower (docs/stages/add.md) */
     cfg->ccd_max_iterations = 100;
 }
 

@@ -47,15 +47,20 @@ SETS = {
 }
 # Every rung spelt out (--no-track: the stages alone), so that the names keep their meaning when defaults change.
 # 'defaults' is today's default; 'add-no-sweep' is its initial cuboid (before the sweep).
-DEF_ADD = ["--add-mode", "paper", "--add-z", "reseat", "--add-bottom-margin", "2", "--add-yaw-points", "0"]
+DEF_ADD = ["--add-mode", "paper", "--add-z", "reseat", "--add-bottom-margin", "2", "--add-yaw-points", "0",
+           "--add-score-scale", "0.5"]
 RUNGS = {
     "no-add": ["--no-add"],
     "add-no-sweep": DEF_ADD + ["--add-mode", "none"],
     "defaults": DEF_ADD,
-    "alg1-paper": ["--add-mode", "paper", "--add-z", "keep", "--add-bottom-margin", "-1", "--add-yaw-points", "0"],
-    "old-default": ["--add-mode", "paper", "--add-z", "reseat", "--add-bottom-margin", "-1", "--add-yaw-points", "0"],
+    "alg1-paper": ["--add-mode", "paper", "--add-z", "keep", "--add-bottom-margin", "-1", "--add-yaw-points", "0",
+                   "--add-score-scale", "0.5"],
+    "old-default": ["--add-mode", "paper", "--add-z", "reseat", "--add-bottom-margin", "-1", "--add-yaw-points", "0",
+                    "--add-score-scale", "0.5"],
+    "score-1": DEF_ADD + ["--add-score-scale", "1"],
     "no-trunc": DEF_ADD + ["--add-bottom-margin", "-1"],
     "yaw-points": DEF_ADD + ["--add-yaw-points", "30"],
+    "yaw-points-score-1": DEF_ADD + ["--add-yaw-points", "30", "--add-score-scale", "1"],
     "both-ways": DEF_ADD + ["--add-mode", "both"],
     "ground-w0": DEF_ADD + ["--w-ground", "0"],
     "ground-w0.5": DEF_ADD + ["--w-ground", "0.5"],
@@ -298,6 +303,10 @@ def main():
                          "competes only if it is not below the reference on any leave-one-more-out subset of the "
                          "training sets (the stability rule of crossval.py)")
     ap.add_argument("--no-stable", action="store_true", help="--choose without the stability rule")
+    ap.add_argument("--allow-harm", action="store_true",
+                    help="--choose without the no-harm rule (a rung competes only if no class's 3D or BEV moderate "
+                         "AP, pooled over the training sets, is below the reference's by more than --harm-tol)")
+    ap.add_argument("--harm-tol", type=float, default=0.05, help="AP points (default 0.05)")
     a = ap.parse_args()
     rungs = dict(RUNGS)
     for spec in a.rung:
@@ -376,7 +385,8 @@ def main():
     if a.choose:
         cands = a.choose.split(",")
         lines.append("### Leave-one-set-out choice (score: mean over classes of (3D mod + BEV mod + CD AP) / 3"
-                     + (")\n" if a.no_stable else "; stability rule)\n"))
+                     + ("" if a.no_stable else "; stability rule") + ("" if a.allow_harm else
+                                                                      f"; no-harm rule, {a.harm_tol} AP") + ")\n")
         lines.append("| held out | chosen on the others | held-out score | reference's | gain |")
         lines.append("|---|---|---:|---:|---:|")
         for held in sets:
@@ -388,6 +398,15 @@ def main():
                     sub = [x for x in train if x != t]
                     sc = {n: set_score(score_set(a.data, sub, os.path.join(work, n))) for n in cands}
                     ok = {n for n in ok if n == cands[0] or (sc[n] or 0.0) >= (sc[cands[0]] or 0.0)}
+            if not a.allow_harm:  # no class's 3D or BEV moderate AP below the reference's on the training sets
+                ref = score_set(a.data, train, os.path.join(work, cands[0]))["classes"]
+                for n in list(ok):
+                    if n == cands[0]:
+                        continue
+                    cl = score_set(a.data, train, os.path.join(work, n))["classes"]
+                    if any(ref[c]["n_gt"] and (cl[c][m] or 0.0) < (ref[c][m] or 0.0) - a.harm_tol
+                           for c in CLASSES for m in ("3d_mod", "bev_mod")):
+                        ok.discard(n)
             best = max(sorted(ok, key=cands.index),
                        key=lambda n: (tr[n] if tr[n] is not None else -1, -cands.index(n)))
             hs, hr = set_score(res[best][held]), set_score(res[cands[0]][held])
