@@ -290,7 +290,7 @@ static float ray_quantile(const float *pts, uint16_t n, const add_fit_t *fit, fl
         for (i = 0; i < n; i++) {
             const float t =
                 (pts[3u * i] - (float)fit->C[0]) * fit->rx + (pts[3u * i + 1u] - (float)fit->C[1]) * fit->ry;
-            cnt += (uint32_t)(t <= mid);
+            cnt += (t <= mid) ? 1u : 0u;
         }
         if (cnt >= want) {
             hi = mid;

@@ -88,6 +88,7 @@ typedef struct ground_box {
 /* Distances of the fill are small integers kept in bytes (character type: may alias the float
  * workspace); any distance beyond fill_passes (<= 64) only has to stay beyond it. */
 #define GROUND_FAR 255
+#define GROUND_NONE 1048576 /* a distance beyond any fill: nothing on that side */
 
 /* Same expression as good_plane_z (bitwise equal), inlined: the fill writes it for most cells. */
 static float plane_at(const good_ground_config_t *c, int x, float cy)
@@ -121,7 +122,7 @@ static void block_offsets(const good_ground_state_t *st, const float *pts, size_
         const float z = p[2];
         const float fx = (p[0] - x0) * inv, fy = (p[1] - y0) * inv;
         /* outside the area or the height band; NaN fails every comparison */
-        const int ok = (fx >= 0.0f) & (fy >= 0.0f) & (fx < fnx) & (fy < fny) & (z >= zlo) & (z <= zhi);
+        const bool ok = ((fx >= 0.0f) & (fy >= 0.0f) & (fx < fnx) & (fy < fny) & (z >= zlo) & (z <= zhi)) != 0;
         const int ix = (int)(ok ? fx : 0.0f), iy = (int)(ok ? fy : 0.0f); /* floor: >= 0 */
         const int lx = ok ? ix : nxi, hx = ok ? ix + 1 : 0, ly = ok ? iy : nyi, hy = ok ? iy + 1 : 0;
         /* 16 x 16 -> 32 bit multiply (SSE2 has it; not 32 x 32) */
@@ -130,8 +131,8 @@ static void block_offsets(const good_ground_state_t *st, const float *pts, size_
         bx1 = hx > bx1 ? hx : bx1;
         by0 = ly < by0 ? ly : by0;
         by1 = hy > by1 ? hy : by1;
-        u += (uint32_t)ok;
-        r += (uint32_t)(!isfinite(p[0]) | !isfinite(p[1]) | !isfinite(z));
+        u += ok ? 1u : 0u;
+        r += (isfinite(p[0]) && isfinite(p[1]) && isfinite(z)) ? 0u : 1u;
     }
     box->x0 = bx0;
     box->x1 = bx1;
@@ -171,6 +172,7 @@ static void cell_lows(good_ground_state_t *st, const float *pts, size_t n_pts, s
             block_offsets(st, pa, ma, stride, off, box, &used, &rejected);
             block_offsets(st, pb, mb, stride, off + half, box, &used, &rejected);
         }
+        /* cppcheck-suppress knownConditionTrueFalse ; false positive: ma > 0 in every block (docs/STATIC_ANALYSIS.md) */
         for (j = 0; j < ma; j++) {
             const uint32_t oa = off[j], ob = j < mb ? off[half + j] : 1u; /* 1: no point (idle) */
             float *ca = lo + (oa & ~1u), *cb = lo + (ob & ~1u);
@@ -216,6 +218,7 @@ static void row_min3(const float *in, float *out, int x0, int x1, int b)
     int x;
     for (x = x0; x < x1; x++) {
         const int xl = x - b < x0 ? x0 : x - b, xr = x + b >= x1 ? x1 - 1 : x + b;
+        /* cppcheck-suppress knownConditionTrueFalse ; false positive: true once x >= x0 + b (docs/STATIC_ANALYSIS.md) */
         if (xl == x - b && xr == x + b) {
             break; /* the interior: below */
         }
@@ -331,13 +334,13 @@ static void fill_empty(good_ground_state_t *st, const ground_box_t *rect)
     float *val = st->lo2;
     int x, y;
     for (y = Y0; y < Y1; y++) { /* forward: from the left and from above */
-        int dl = 1 << 20;        /* nothing left of the rectangle */
+        int dl = GROUND_NONE;        /* nothing left of the rectangle */
         float vl = 0.0f;
         for (x = X0; x < X1; x++) {
             const size_t k = (size_t)y * (size_t)nx + (size_t)x;
             const float zo = st->z[k];
             const int od = isnan(zo) ? GROUND_FAR : 0;
-            const int ud = y > Y0 ? (int)dist[k - (size_t)nx] + 1 : 1 << 20;
+            const int ud = y > Y0 ? (int)dist[k - (size_t)nx] + 1 : GROUND_NONE;
             const float uv = y > Y0 ? val[k - (size_t)nx] : 0.0f;
             const bool up = ud < od; /* own value first on a tie */
             const int mkey = up ? 4 * ud + 2 : 4 * od, md = up ? ud : od;
@@ -351,12 +354,12 @@ static void fill_empty(good_ground_state_t *st, const ground_box_t *rect)
     }
     for (y = Y1 - 1; y >= Y0; y--) { /* backward: from the right and from below; writes z */
         const float cy = c->y_min + ((float)y + 0.5f) * c->cell_m;
-        int dr = 1 << 20;
+        int dr = GROUND_NONE;
         float vr = 0.0f;
         for (x = X1 - 1; x >= X0; x--) {
             const size_t k = (size_t)y * (size_t)nx + (size_t)x;
             const int od = dist[k];
-            const int dd = y + 1 < Y1 ? (int)dist[k + (size_t)nx] + 1 : 1 << 20;
+            const int dd = y + 1 < Y1 ? (int)dist[k + (size_t)nx] + 1 : GROUND_NONE;
             const float dv = y + 1 < Y1 ? val[k + (size_t)nx] : 0.0f;
             const bool down = dd < od;
             const int mkey = down ? 4 * dd + 2 : 4 * od, md = down ? dd : od;
