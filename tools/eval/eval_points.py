@@ -265,6 +265,34 @@ def score_set(data, set_name, rung_dir):
     return out
 
 
+def render(a, names, sets, work):
+    """The frame with the most added cuboids of each set, in the first rung that adds any, over the first rung."""
+    os.makedirs(a.png, exist_ok=True)
+    plot = os.path.join(HERE, "plot_kitti.py")
+    for s in sets:
+        for n in names:
+            sm, _, _, added, _, _ = set_boxes(a.data, s, os.path.join(work, n))
+            if not added:
+                continue
+            per = {}
+            for key, *_ in added:
+                per[key] = per.get(key, 0) + 1
+            key = max(sorted(per), key=lambda k: per[k])
+            q, fr = key.split("/")
+            out = os.path.join(a.png, f"points_{s}_{q}_{int(fr):06d}.png")
+            if is_object(s):
+                cmd = [sys.executable, plot, "--layout", "object", "--root", os.path.join(a.data, "kitti_object"),
+                       "--frame", fr, "--fused", os.path.join(work, n, s), "--objects",
+                       os.path.join(work, n, f"{s}.obj"), "--baseline", os.path.join(work, names[0], s)]
+            else:
+                cmd = [sys.executable, plot, "--root", os.path.join(a.data, "kitti_tracking"), "--seq", q,
+                       "--frame", fr, "--fused", os.path.join(work, n, f"{q}.txt"), "--objects",
+                       os.path.join(work, n, f"{q}.obj"), "--baseline", os.path.join(work, names[0], f"{q}.txt")]
+            subprocess.run(cmd + ["--out", out], check=True, capture_output=True)
+            print(f"eval_points: {out} ({per[key]} added, rung {n})")
+            break
+
+
 def set_score(r):
     vals = []
     for c in CLASSES:
@@ -295,6 +323,8 @@ def main():
     ap.add_argument("--md", help="also write the tables to this file")
     ap.add_argument("--json", help="write every figure to this file")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--png", metavar="DIR", help="render, per set, the frame with the most added cuboids of the "
+                                                "first rung that adds (plot_kitti.py; the first rung as baseline)")
     ap.add_argument("--list", action="store_true", help="print the rungs and exit")
     ap.add_argument("--choose", metavar="R1,R2,...",
                     help="leave-one-set-out choice among these rungs (the first is the reference, it wins ties): "
@@ -413,6 +443,8 @@ def main():
             lines.append(f"| {held} | {best} | {fmt(hs)} | {fmt(hr)} | "
                          f"{fmt(None if hs is None or hr is None else hs - hr)} |")
         lines.append("")
+    if a.png:
+        render(a, names, sets, work)
     text = "\n".join(lines)
     print(text)
     if a.md:

@@ -1,9 +1,14 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""Image and BEV overlays of one KITTI tracking frame, to PNG.
+"""Image and BEV overlays of one KITTI tracking frame (or object frame), to PNG.
 
     plot_kitti.py --root ../shared/data/kitti_tracking --seq 0001 --frame 0 \\
                   --fused FUSED.txt [--objects FUSED.obj] [--baseline BASE.txt] [--out frame.png]
+    plot_kitti.py --layout object --root ../shared/data/kitti_object --frame 5 \\
+                  --fused DIR [--objects FUSED.obj] [--baseline BASE_DIR] [--out frame.png]
+
+In the object layout (good-kitti --layout object) --fused / --baseline are result folders (DIR/NNNNNN.txt),
+the 2D boxes drawn are F-PointNet's, and the scan is velodyne/ or else velodyne_reduced/.
 
 FUSED.txt / BASE.txt are good-kitti result files (KITTI tracking format, camera coordinates);
 FUSED.obj is good-kitti's --objects file (provenance per result line). Draws, on the camera image
@@ -56,6 +61,21 @@ def read_boxes(path, frame, with_score):
     return out
 
 
+def read_object_boxes(path, frame, with_score):
+    """An object-layout file (label_2: 15 columns, result: 16 with the score) as read_boxes' dicts."""
+    out = []
+    if not path or not os.path.exists(path):
+        return out
+    for i, line in enumerate(open(path)):
+        f = line.split()
+        if len(f) < 15 or f[0] == "DontCare":
+            continue
+        out.append(dict(line=i, type=f[0], box2d=[float(x) for x in f[4:8]], h=float(f[8]), w=float(f[9]),
+                        l=float(f[10]), xyz=np.array([float(x) for x in f[11:14]]), ry=float(f[14]),
+                        score=float(f[15]) if with_score and len(f) > 15 else 1.0))
+    return out
+
+
 def corners_cam(b):
     """8 corners in the camera frame: bottom face (y = y0) then top face (y = y0 - h)."""
     l, w, h = b["l"], b["w"], b["h"]
@@ -96,7 +116,8 @@ def draw_bev(ax, T_lidar_cam, boxes, colour, ls="-", lw=1.2):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--root", required=True)
-    ap.add_argument("--seq", required=True)
+    ap.add_argument("--layout", choices=("tracking", "object"), default="tracking")
+    ap.add_argument("--seq", help="tracking layout: the sequence")
     ap.add_argument("--frame", type=int, required=True)
     ap.add_argument("--fused", required=True)
     ap.add_argument("--objects")
@@ -105,28 +126,51 @@ def main():
     ap.add_argument("--out", default="frame.png")
     a = ap.parse_args()
     tr = os.path.join(a.root, "training")
-    P2, T_cam_lidar, T_lidar_cam = read_calib(os.path.join(tr, "calib", a.seq + ".txt"))
-    gt = read_boxes(os.path.join(tr, "label_02", a.seq + ".txt"), a.frame, False)
+    obj = a.layout == "object"
+    if not obj and a.seq is None:
+        ap.error("the tracking layout needs --seq")
+    name = f"{a.frame:06d}" if obj else a.seq
+    P2, T_cam_lidar, T_lidar_cam = read_calib(os.path.join(tr, "calib", name + ".txt"))
+    if obj:
+        gt = read_object_boxes(os.path.join(tr, "label_2", name + ".txt"), a.frame, False)
+        fused = read_object_boxes(os.path.join(a.fused, name + ".txt"), a.frame, True)
+        base = read_object_boxes(os.path.join(a.baseline, name + ".txt"), a.frame, True) if a.baseline else []
+    else:
+        gt = read_boxes(os.path.join(tr, "label_02", a.seq + ".txt"), a.frame, False)
+        fused = read_boxes(a.fused, a.frame, True)
+        base = read_boxes(a.baseline, a.frame, True) if a.baseline else []
     gt = [g for g in gt if g["type"] in ("Car", "Van", "Pedestrian", "Cyclist")]
-    fused = [b for b in read_boxes(a.fused, a.frame, True) if b["score"] >= a.min_score]
-    base = [b for b in read_boxes(a.baseline, a.frame, True) if b["score"] >= a.min_score] if a.baseline else []
+    fused = [b for b in fused if b["score"] >= a.min_score]
+    base = [b for b in base if b["score"] >= a.min_score]
     prov = {}
     if a.objects:
         lines = [ln.split() for ln in open(a.objects) if not ln.startswith("#")]
+        if obj:  # one file for every frame: this frame's lines, in the order of its result file
+            lines = [f for f in lines if int(f[0]) == a.frame]
         prov = {i: f[1] for i, f in enumerate(lines)}
     rrc = []
-    for cls in ("Car", "Pedestrian"):
-        p = os.path.join(a.root, "detections", "rrc", cls, a.seq + ".txt")
-        if os.path.exists(p):
-            for line in open(p):
-                f = [float(x) for x in line.replace(",", " ").split()]
-                if int(f[0]) == a.frame:
-                    rrc.append(f[1:6])
+    if obj:
+        for split in ("val", "train"):
+            p = os.path.join(a.root, "detections", "fpointnet_rgb_2d", f"rgb_detection_{split}.txt")
+            if os.path.exists(p):
+                for line in open(p):
+                    f = line.split()
+                    if len(f) == 7 and os.path.basename(f[0]).startswith(name):
+                        rrc.append([float(x) for x in f[3:7]] + [float(f[2])])
+    else:
+        for cls in ("Car", "Pedestrian"):
+            p = os.path.join(a.root, "detections", "rrc", cls, a.seq + ".txt")
+            if os.path.exists(p):
+                for line in open(p):
+                    f = [float(x) for x in line.replace(",", " ").split()]
+                    if int(f[0]) == a.frame:
+                        rrc.append(f[1:6])
 
     fig = plt.figure(figsize=(14, 9))
     ax_img = fig.add_axes([0.02, 0.52, 0.96, 0.45])
     ax_bev = fig.add_axes([0.06, 0.07, 0.88, 0.41])
-    img_path = os.path.join(tr, "image_02", a.seq, f"{a.frame:06d}.png")
+    img_path = os.path.join(tr, "image_2", name + ".png") if obj else \
+        os.path.join(tr, "image_02", a.seq, f"{a.frame:06d}.png")
     if os.path.exists(img_path):
         img = plt.imread(img_path)
         ax_img.imshow(img)
@@ -142,10 +186,11 @@ def main():
     ax_img.set_xlim(0, W)
     ax_img.set_ylim(H, 0)
     ax_img.axis("off")
-    ax_img.set_title(f"KITTI tracking {a.seq} frame {a.frame}: ground truth (green), baseline (grey dashed), "
-                     f"fused refined (blue) / kept (orange) / added (purple), RRC 2D (magenta)", fontsize=10)
+    where = f"KITTI object frame {name}" if obj else f"KITTI tracking {a.seq} frame {a.frame}"
+    ax_img.set_title(f"{where}: ground truth (green), baseline (grey dashed), fused refined (blue) / kept "
+                     f"(orange) / added (purple), {'F-PointNet' if obj else 'RRC'} 2D (magenta)", fontsize=10)
 
-    scan, kind = shared_data.scan_path(tr, a.seq, a.frame)
+    scan, kind = shared_data.scan_path(tr, None if obj else a.seq, a.frame)
     if scan is not None:
         print(f"plot_kitti.py: scan {scan} ({kind})")
         pts = np.fromfile(scan, dtype=np.float32).reshape(-1, 4)
@@ -161,7 +206,7 @@ def main():
     ax_bev.set_ylabel("y left (m)")
     ax_bev.grid(alpha=0.3)
     fig.savefig(a.out, dpi=110)
-    print(f"{a.out}: {len(gt)} ground truth, {len(base)} baseline, {len(fused)} fused, {len(rrc)} RRC boxes")
+    print(f"{a.out}: {len(gt)} ground truth, {len(base)} baseline, {len(fused)} fused, {len(rrc)} 2D boxes")
 
 
 if __name__ == "__main__":
