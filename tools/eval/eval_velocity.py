@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""The tracker's velocities against velocities derived from the ground-truth tracks (issue 14, item 3).
+
+    eval_velocity.py GOOD_KITTI --root ../shared/data/kitti_tracking [--seqs A,B] [--det3d pointrcnn]
+                     [--extra "ARGS"] [--half-window K] [--out DIR]
+
+Runs good-kitti per sequence (the tracker on, as by default) with --can-ref, whose lines give each output
+object's track id and its velocity on the LiDAR axes, unclamped (NaN for untracked objects). The reference:
+each labelled track's geometric centre in the LiDAR frame (label_02 bottom centre + h / 2, through
+calib's R0_rect * Tr_velo_to_cam inverse), differentiated over the frame times (10 Hz) by a central
+difference over +-K frames (K = 2: smoothed over 5 frames; one-sided where the track starts or ends; no
+velocity for a track seen in one frame). KITTI here has no ego poses, so both are relative to the moving
+sensor, as the tracker's are without a pose input. A tracked object is paired with the nearest labelled
+object of its class in its frame within 2 m (bird's-eye centre, one-to-one, nearest first; Car also takes
+Van). Per class: the paired count, the speed error |v - v_gt| median and p95 (m/s), and over every reported
+velocity the count above the physical limit (Car 60, Pedestrian 10, Cyclist 20 m/s) and the largest.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import kitti_eval  # noqa: E402
+
+CLASS_OF = {0: "Car", 1: "Pedestrian", 2: "Cyclist"}  # good_class_t
+GT_NAMES = {"Car": ("Car", "Van"), "Pedestrian": ("Pedestrian",), "Cyclist": ("Cyclist",)}
+LIMIT = {"Car": 60.0, "Pedestrian": 10.0, "Cyclist": 20.0}
+DT = 0.1  # s, KITTI tracking frames
+
+
+def lidar_from_cam(calib_path):
+    vals = {}
+    for line in open(calib_path):
+        if ":" in line:
+            k, v = line.split(":", 1)
+            vals[k.strip()] = np.array([float(x) for x in v.split()])
+    R0 = np.eye(4)
+    R0[:3, :3] = vals.get("R0_rect", vals.get("R_rect")).reshape(3, 3)
+    Tr = np.eye(4)
+    Tr[:3, :4] = vals.get("Tr_velo_to_cam", vals.get("Tr_velo_cam")).reshape(3, 4)
+    return np.linalg.inv(R0 @ Tr)
+
+
+def gt_velocities(root, seq, k):
+    """{frame: [(class, x, y, vx, vy)]} of the labelled objects with a velocity, LiDAR frame."""
+    T = lidar_from_cam(os.path.join(root, "training", "calib", f"{seq}.txt"))
+    tracks = {}
+    for line in open(os.path.join(root, "training", "label_02", f"{seq}.txt")):
+        p = line.split()
+        if len(p) < 17 or int(p[1]) < 0:
+            continue
+        cls = next((c for c, names in GT_NAMES.items() if p[2] in names), None)
+        if cls is None:
+            continue
+        h = float(p[10])
+        cam = np.array([float(p[13]), float(p[14]) - h / 2.0, float(p[15]), 1.0])
+        tracks.setdefault(int(p[1]), (cls, {}))[1][int(p[0])] = (T @ cam)[:2]
+    out = {}
+    for cls, pos in tracks.values():
+        frames = sorted(pos)
+        for f in frames:
+            a = max((g for g in frames if f - k <= g < f), default=None, key=lambda g: f - g)
+            b = max((g for g in frames if f < g <= f + k), default=None, key=lambda g: g - f)
+            lo, hi = (a if a is not None else f), (b if b is not None else f)
+            if hi == lo:
+                continue
+            v = (pos[hi] - pos[lo]) / ((hi - lo) * DT)
+            out.setdefault(f, []).append((cls, pos[f][0], pos[f][1], v[0], v[1]))
+    return out
+
+
+def tracked(ref_path):
+    """{frame: [(class, x, y, vx, vy)]} of the output objects with a velocity (track id != 0)."""
+    out = {}
+    for line in open(ref_path):
+        p = line.split()
+        if len(p) < 15 or p[0].startswith("#") or int(p[4]) == 0 or int(p[2]) not in CLASS_OF:
+            continue
+        vx, vy = float(p[8]), float(p[9])
+        if np.isnan(vx) or np.isnan(vy):
+            continue
+        out.setdefault(int(p[0]), []).append((CLASS_OF[int(p[2])], float(p[5]), float(p[6]), vx, vy))
+    return out
+
+
+def pair(est, gt, cls, dist=2.0):
+    e = [o for o in est if o[0] == cls]
+    g = [o for o in gt if o[0] == cls]
+    if not e or not g:
+        return []
+    d = np.hypot(np.array([o[1] for o in e])[:, None] - np.array([o[1] for o in g])[None, :],
+                 np.array([o[2] for o in e])[:, None] - np.array([o[2] for o in g])[None, :])
+    used_e, used_g, res = set(), set(), []
+    for flat in np.argsort(d, axis=None):
+        i, j = np.unravel_index(flat, d.shape)
+        if d[i, j] > dist:
+            break
+        if i in used_e or j in used_g:
+            continue
+        used_e.add(i)
+        used_g.add(j)
+        res.append(float(np.hypot(e[i][3] - g[j][3], e[i][4] - g[j][4])))
+    return res
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("good_kitti")
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--seqs", help="comma-separated (default: seqmaps/dev.seqmap)")
+    ap.add_argument("--det3d", default="pointrcnn")
+    ap.add_argument("--extra", default="", help="more good-kitti arguments")
+    ap.add_argument("--half-window", type=int, default=2, help="K of the reference's central difference")
+    ap.add_argument("--out", help="work folder (default: a temporary one)")
+    a = ap.parse_args()
+    if not os.path.isdir(a.root):
+        print(f"SKIPPED: {a.root} not found")
+        return 77
+    seqs = [s for s, _, _ in kitti_eval.read_seqmap(a.root, a.seqs.split(",") if a.seqs else None)]
+    work = a.out or tempfile.mkdtemp(prefix="good_vel_")
+    os.makedirs(work, exist_ok=True)
+    err = {c: [] for c in LIMIT}
+    speeds = {c: [] for c in LIMIT}
+    over = {c: {} for c in LIMIT}
+    for s in seqs:
+        ref = os.path.join(work, f"{s}.ref")
+        cmd = [a.good_kitti, "--root", a.root, "--seq", s, "--det3d", a.det3d, "--det2d", "rrc",
+               "--out", os.path.join(work, f"{s}.txt"), "--can-ref", ref, "--quiet"] + a.extra.split()
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            print(" ".join(cmd), r.stderr, sep="\n")
+            return 1
+        est, gt = tracked(ref), gt_velocities(a.root, s, a.half_window)
+        for f, objs in est.items():
+            for c in LIMIT:
+                err[c] += pair(objs, gt.get(f, []), c)
+            for o in objs:
+                sp = float(np.hypot(o[3], o[4]))
+                speeds[o[0]].append(sp)
+                if sp > LIMIT[o[0]]:
+                    over[o[0]][s] = over[o[0]].get(s, 0) + 1
+    print(f"eval_velocity: {len(seqs)} sequences, {a.det3d} + rrc, reference: central difference over "
+          f"+-{a.half_window} frames of the labelled tracks (sensor frame)\n")
+    print("| class | paired | speed error median (m/s) | p95 | reported | over the limit | largest (m/s) |")
+    print("|---|---:|---:|---:|---:|---|---:|")
+    for c in LIMIT:
+        e, sp = np.array(err[c]), np.array(speeds[c])
+        n_over = sum(over[c].values())
+        where = ", ".join(f"{s} {n}" for s, n in sorted(over[c].items()))
+        print(f"| {c} | {len(e)} | {np.median(e) if len(e) else float('nan'):.2f} | "
+              f"{np.percentile(e, 95) if len(e) else float('nan'):.2f} | {len(sp)} | "
+              f"{n_over} (> {LIMIT[c]:g} m/s){': ' + where if where else ''} | "
+              f"{sp.max() if len(sp) else float('nan'):.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
