@@ -68,7 +68,7 @@ static int bench_seq(const char *root, const char *seq, int passes, double *rati
         if (kind == NULL || (n = kitti_read_scan(path, &buf, &c)) < 0) {
             continue;
         }
-        n_reduced += kind[8] != '\0'; /* "velodyne_reduced" */
+        n_reduced += strcmp(kind, "velodyne_reduced") == 0;
         scans[n_scans] = buf;
         n_pts[n_scans] = n;
         frames[n_scans++] = i;

@@ -327,7 +327,7 @@ static int run_object(const object_args_t *a, fuse_cli_t *opt, can_out_t *can, g
                 fr.n_points = (size_t)np;
                 inf->scan = kind;
                 n_scans++;
-                n_scans_reduced += kind[8] != '\0'; /* "velodyne_reduced" */
+                n_scans_reduced += strcmp(kind, "velodyne_reduced") == 0;
             }
         }
         /* a fuser of the frame's own: its calibration, and no state of the frame before */
@@ -606,7 +606,7 @@ int main(int argc, char **argv)
                 fr.points = scan;
                 fr.n_points = (size_t)np;
                 n_scans++;
-                n_scans_reduced += kind[8] != '\0'; /* "velodyne_reduced" */
+                n_scans_reduced += strcmp(kind, "velodyne_reduced") == 0;
             }
         }
         t0 = tool_clock_us(NULL);

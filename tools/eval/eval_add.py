@@ -93,15 +93,6 @@ def gt_boxes(case):
     return gt
 
 
-def iou2d(a, b):
-    iw = min(a[2], b[2]) - max(a[0], b[0])
-    ih = min(a[3], b[3]) - max(a[1], b[1])
-    if iw <= 0 or ih <= 0:
-        return 0.0
-    inter = iw * ih
-    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
-
-
 def in_range(case, fr):
     lo, hi = case.get("range", (0, 1 << 30))
     return lo <= fr < hi
@@ -116,7 +107,7 @@ def added_depth_errors(case, out_dir):
             continue
         n_added[p[2]] += 1
         box = [float(x) for x in p[6:10]]
-        best = max(((iou2d(box, g[1]), g) for g in gt.get(fr, []) if g[0] == p[2]), default=(0, None))
+        best = max(((kitti_eval.iou2d(box, g[1]), g) for g in gt.get(fr, []) if g[0] == p[2]), default=(0, None))
         if best[0] >= 0.5:
             g = best[1]
             res.append((p[2], abs(float(p[15]) - g[3]), abs(float(p[13]) - g[2]), g[3]))

@@ -104,15 +104,6 @@ def run(good_kitti, root, seq, det3d, out_dir, flags):
     return stats
 
 
-def iou2d(a, b):
-    iw = min(a[2], b[2]) - max(a[0], b[0])
-    ih = min(a[3], b[3]) - max(a[1], b[1])
-    if iw <= 0 or ih <= 0:
-        return 0.0
-    inter = iw * ih
-    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
-
-
 def centre_recall(cd, dist):
     """Share of the moderate GT of a class (kitti_eval's own difficulty flags) with a detection of the class
     within dist (BEV, one-to-one, nearest first)."""
@@ -125,16 +116,7 @@ def centre_recall(cd, dist):
         if len(di) == 0:
             continue
         dm = np.hypot(gg.xyz[gi, 0][:, None] - dd.xyz[di, 0][None, :], gg.xyz[gi, 2][:, None] - dd.xyz[di, 2][None, :])
-        used_g, used_d = set(), set()
-        for flat in np.argsort(dm, axis=None):
-            i, j = np.unravel_index(flat, dm.shape)
-            if dm[i, j] > dist:
-                break
-            if i in used_g or j in used_d:
-                continue
-            used_g.add(i)
-            used_d.add(j)
-        hit += len(used_g)
+        hit += len(kitti_eval.nearest_pairs(dm, dist))
     return (100.0 * hit / len(gg)) if len(gg) else None
 
 
@@ -167,7 +149,7 @@ def depth_errors(added, gt):
     class (2D IoU >= 0.5)."""
     out = {}
     for fr, j, c, b2, z, ry in added:
-        best = max(((iou2d(b2, g[1]), g) for g in gt.get(fr, []) if g[0] == c), default=(0.0, None))
+        best = max(((kitti_eval.iou2d(b2, g[1]), g) for g in gt.get(fr, []) if g[0] == c), default=(0.0, None))
         if best[0] >= 0.5:
             dy = abs((ry - best[1][3] + np.pi / 2) % np.pi - np.pi / 2)
             out[(fr, j)] = (c, abs(z - best[1][2]), float(np.degrees(dy)))

@@ -26,6 +26,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import ab3dmot_ref  # noqa: E402  (its Calib: the LiDAR box of a label, as kitti_io.c converts it)
 import kitti_eval  # noqa: E402
 
 CLASS_OF = {0: "Car", 1: "Pedestrian", 2: "Cyclist"}  # good_class_t
@@ -34,22 +35,9 @@ LIMIT = {"Car": 60.0, "Pedestrian": 10.0, "Cyclist": 20.0}
 DT = 0.1  # s, KITTI tracking frames
 
 
-def lidar_from_cam(calib_path):
-    vals = {}
-    for line in open(calib_path):
-        if ":" in line:
-            k, v = line.split(":", 1)
-            vals[k.strip()] = np.array([float(x) for x in v.split()])
-    R0 = np.eye(4)
-    R0[:3, :3] = vals.get("R0_rect", vals.get("R_rect")).reshape(3, 3)
-    Tr = np.eye(4)
-    Tr[:3, :4] = vals.get("Tr_velo_to_cam", vals.get("Tr_velo_cam")).reshape(3, 4)
-    return np.linalg.inv(R0 @ Tr)
-
-
 def gt_velocities(root, seq, k):
     """{frame: [(class, x, y, vx, vy)]} of the labelled objects with a velocity, LiDAR frame."""
-    T = lidar_from_cam(os.path.join(root, "training", "calib", f"{seq}.txt"))
+    calib = ab3dmot_ref.Calib(os.path.join(root, "training", "calib", f"{seq}.txt"))
     tracks = {}
     for line in open(os.path.join(root, "training", "label_02", f"{seq}.txt")):
         p = line.split()
@@ -58,9 +46,8 @@ def gt_velocities(root, seq, k):
         cls = next((c for c, names in GT_NAMES.items() if p[2] in names), None)
         if cls is None:
             continue
-        h = float(p[10])
-        cam = np.array([float(p[13]), float(p[14]) - h / 2.0, float(p[15]), 1.0])
-        tracks.setdefault(int(p[1]), (cls, {}))[1][int(p[0])] = (T @ cam)[:2]
+        x, y, z, h, w, l, ry = (float(p[i]) for i in (13, 14, 15, 10, 11, 12, 16))
+        tracks.setdefault(int(p[1]), (cls, {}))[1][int(p[0])] = calib.cam_to_box(x, y, z, h, w, l, ry)[:2]
     out = {}
     for cls, pos in tracks.values():
         frames = sorted(pos)
@@ -96,17 +83,7 @@ def pair(est, gt, cls, dist=2.0):
         return []
     d = np.hypot(np.array([o[1] for o in e])[:, None] - np.array([o[1] for o in g])[None, :],
                  np.array([o[2] for o in e])[:, None] - np.array([o[2] for o in g])[None, :])
-    used_e, used_g, res = set(), set(), []
-    for flat in np.argsort(d, axis=None):
-        i, j = np.unravel_index(flat, d.shape)
-        if d[i, j] > dist:
-            break
-        if i in used_e or j in used_g:
-            continue
-        used_e.add(i)
-        used_g.add(j)
-        res.append(float(np.hypot(e[i][3] - g[j][3], e[i][4] - g[j][4])))
-    return res
+    return [float(np.hypot(e[i][3] - g[j][3], e[i][4] - g[j][4])) for i, j in kitti_eval.nearest_pairs(d, dist)]
 
 
 def main():

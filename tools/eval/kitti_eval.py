@@ -355,6 +355,31 @@ def group_pairs(key_a, key_b):
     return ia, order_b[pos]
 
 
+def iou2d(a, b):
+    """2D IoU of two image boxes (x1, y1, x2, y2); 0 when they do not overlap."""
+    iw = min(a[2], b[2]) - max(a[0], b[0])
+    ih = min(a[3], b[3]) - max(a[1], b[1])
+    if iw <= 0 or ih <= 0:
+        return 0.0
+    inter = iw * ih
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
+
+
+def nearest_pairs(d, max_dist):
+    """One-to-one pairs (i, j) of a distance matrix d, nearest first, none farther than max_dist."""
+    used_i, used_j, out = set(), set(), []
+    for flat in np.argsort(d, axis=None):
+        i, j = np.unravel_index(flat, d.shape)
+        if d[i, j] > max_dist:
+            break
+        if i in used_i or j in used_j:
+            continue
+        used_i.add(i)
+        used_j.add(j)
+        out.append((int(i), int(j)))
+    return out
+
+
 def image_overlap_over_a(a, b):
     """Elementwise 2D intersection over the area of box a (the official criterion 0)."""
     w = np.minimum(a[:, 2], b[:, 2]) - np.maximum(a[:, 0], b[:, 0])

@@ -284,7 +284,7 @@ int main(int argc, char **argv)
             np = kind != NULL ? kitti_read_scan(path, &q->scan[f], &cap) : -1;
             if (np >= 0) {
                 q->n_pts[f] = (size_t)np;
-                q->kind[f] = kind[8] != '\0' ? 'r' : 'f'; /* "velodyne_reduced" or "velodyne" */
+                q->kind[f] = strcmp(kind, "velodyne_reduced") == 0 ? 'r' : 'f';
                 n_scans++;
             } else {
                 free(q->scan[f]);
