@@ -60,8 +60,9 @@ good_status_t good_add_init(good_add_state_t *st, const good_add_config_t *cfg, 
         !(cfg->min_height_px >= 0.0f) || !isfinite(cfg->step_m) || !isfinite(cfg->max_range_m) ||
         !isfinite(cfg->ground_radius_m) || !isfinite(cfg->nonground_m) || !isfinite(cfg->min_height_px) ||
         cfg->max_points < 8u || cfg->max_points > 8192u || cfg->n_yaw < 1u || cfg->n_yaw > 64u ||
-        cfg->n_steps < 1u || cfg->n_steps > 200u || cfg->mode > GOOD_ADD_NO_SWEEP || cfg->ccd_max_iterations < 1u || !isfinite(cfg->bottom_margin_px) ||
-        !(cfg->trunc_quantile >= 0.0f && cfg->trunc_quantile <= 1.0f) || cfg->yaw_points > 90u) {
+        cfg->n_steps < 1u || cfg->n_steps > 200u || cfg->mode > GOOD_ADD_NO_SWEEP || cfg->ccd_max_iterations < 1u ||
+        !isfinite(cfg->bottom_margin_px) || !(cfg->trunc_quantile >= 0.0f && cfg->trunc_quantile <= 1.0f) ||
+        cfg->yaw_points > 90u) {
         return GOOD_ERR_INVAL;
     }
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
@@ -487,6 +488,7 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
     good_status_t rs;
     float best_iou;
     uint16_t n;
+    const float *pts;
     GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL && cam != NULL && box != NULL && info != NULL &&
                               plane != NULL && j < st->n_cand,
                           GOOD_ERR_INVAL);
@@ -510,11 +512,12 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
         return rs;
     }
     n = st->n_pts[j];
+    pts = &st->pts[j * (size_t)cfg->max_points * 3u]; /* this candidate's frustum points */
     if (cfg->bottom_margin_px >= 0.0f && b2->v_max >= cam->height_px - cfg->bottom_margin_px &&
         n >= cfg->min_points && n > 0u) {
-        /* the bottom edge is cut by the image: the ray's hit is short of the object; its near side from the
-         * frustum points instead (same direction) */
-        const float q = ray_quantile(st->pts + j * (size_t)cfg->max_points * 3u, n, &fit, cfg->trunc_quantile);
+        /* the bottom edge is cut by the image: the ray through it meets the road where the image ends, not
+         * where the object stands; its near side from the frustum points instead (same direction) */
+        const float q = ray_quantile(pts, n, &fit, cfg->trunc_quantile);
         if (q > 0.1f && q <= cfg->max_range_m) {
             fit.gx = (float)fit.C[0] + q * fit.rx;
             fit.gy = (float)fit.C[1] + q * fit.ry;
@@ -543,11 +546,11 @@ good_status_t good_add_build(const good_add_state_t *st, size_t j, const good_ad
         info->outcome = cfg->camera_only ? GOOD_ADD_OK : GOOD_ADD_NO_POINTS;
         return cfg->camera_only ? GOOD_OK : GOOD_NOTE_REJECTED;
     }
-    sweep(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, ground, plane, &fit, info); /* Algorithm 1 */
+    sweep(cfg, pts, n, ground, plane, &fit, info); /* Algorithm 1 */
     /* the yaw from the points where the sweep put the cuboid (measured better than before the sweep, or
      * before and after: docs/stages/add.md) */
     if (cfg->yaw_points > 0u && prior[0] > 1.2f * prior[1]) {
-        fit_yaw_points(cfg, st->pts + j * (size_t)cfg->max_points * 3u, n, &fit, info);
+        fit_yaw_points(cfg, pts, n, &fit, info);
         box->yaw = good_wrap_pi(fit.yaw);
     }
     box->center[0] = fit.cx;
