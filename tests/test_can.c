@@ -43,6 +43,7 @@ static void make_objects(good_object_t *o, size_t n, uint64_t seed)
         o[i].box.class_id = (int16_t)(i % 3u);
         o[i].provenance = (uint8_t)(i % 4u);
         o[i].track_id = (i % 5u == 0u) ? 0u : (uint32_t)(i + 1u);
+        o[i].velocity_valid = (uint8_t)(o[i].track_id != 0u && i % 7u != 3u); /* some tracks not estimated yet */
         o[i].velocity[0] = (float)good_rng_uniform(&r, -30, 30);
         o[i].velocity[1] = (float)good_rng_uniform(&r, -30, 30);
     }
@@ -57,8 +58,8 @@ static float obj_field(const good_object_t *o, unsigned f)
     case GOOD_CAN_F_X: return o->box.center[0];
     case GOOD_CAN_F_Y: return o->box.center[1];
     case GOOD_CAN_F_Z: return o->box.center[2];
-    case GOOD_CAN_F_VX: return o->track_id ? o->velocity[0] : NAN;
-    case GOOD_CAN_F_VY: return o->track_id ? o->velocity[1] : NAN;
+    case GOOD_CAN_F_VX: return o->velocity_valid ? o->velocity[0] : NAN;
+    case GOOD_CAN_F_VY: return o->velocity_valid ? o->velocity[1] : NAN;
     case GOOD_CAN_F_LENGTH: return o->box.size_m[0];
     case GOOD_CAN_F_WIDTH: return o->box.size_m[1];
     case GOOD_CAN_F_HEIGHT: return o->box.size_m[2];
@@ -232,6 +233,7 @@ static void test_can_nan_sent_as_invalid(void **state)
         g_objs[1].box.yaw = NAN;
         g_objs[1].velocity[0] = NAN;
         g_objs[1].track_id = 7;
+        g_objs[1].velocity_valid = 1;
         g_objs[2].box.score = NAN;
         assert_int_equal(good_can_enc_init(&g_enc, &cfg), GOOD_OK);
         assert_int_equal(good_can_enc_step(&g_enc, 0, g_objs, 3, &g_frame), GOOD_OK);
@@ -262,6 +264,7 @@ static void test_can_out_of_range_clamped_not_wrapped(void **state)
     g_objs[0].box.size_m[0] = INFINITY;   /* Inf: clamped, not invalid */
     g_objs[0].box.class_id = 40;          /* beyond the 4-bit class: "other" */
     g_objs[1].track_id = 3;
+    g_objs[1].velocity_valid = 1;
     g_objs[1].velocity[0] = 80.0f;        /* above 51.0 m/s (classic) */
     g_objs[1].box.score = -0.5f;
     assert_int_equal(good_can_enc_init(&g_enc, &cfg), GOOD_OK);

@@ -249,6 +249,7 @@ static void test_track_filter_equals_dense_kalman(void **state)
     cfg.r_yaw_rad2 = 0.1f;
     cfg.r_size_m2 = 0.2f;
     cfg.p0_vel_m2s2 = 100.0f;
+    cfg.cls[GOOD_CLASS_CAR].p0_vel_m2s2 = 0.0f; /* the global one */
     assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
     memset(&ref, 0, sizeof ref);
     for (f = 0; f < 40; f++) {
@@ -290,7 +291,14 @@ static void test_track_filter_equals_dense_kalman(void **state)
         for (i = 0; i < 10; i++) good_assert_near_d(t[0].x[i], ref.x[i], 2e-4 * (1.0 + fabs(ref.x[i])));
         for (i = 0; i < 100; i++) good_assert_near_d(t[0].P[i], ref.P[i], 2e-4 * (1.0 + fabs(ref.P[i])));
         good_assert_near_d(g_out[0].box.center[0], ref.x[0], 1e-3);
-        good_assert_near_d(g_out[0].velocity[1], ref.x[8], 1e-3);
+        if (f + 1 >= (int)cfg.cls[GOOD_CLASS_CAR].vel_min_hits) { /* reported once it has enough detections */
+            assert_int_equal(g_out[0].velocity_valid, 1);
+            good_assert_near_d(g_out[0].velocity[1], ref.x[8], 1e-3);
+        } else {
+            assert_int_equal(g_out[0].velocity_valid, 0);
+            assert_true(g_out[0].velocity[1] == 0.0f);
+        }
+        good_assert_near_d(g_out[0].velocity_var, 0.5 * (ref.P[77] + ref.P[88]), 2e-4 * (1.0 + ref.P[77]));
     }
 }
 
@@ -768,6 +776,156 @@ static void test_track_fallback_pairs_small_objects(void **state)
     }
 }
 
+/* A pair far beyond the distance gate is never associated (the floor of the distance metric is below its
+ * threshold; it was equal for Cyclist, 6 m, and a 15 m jump was kept); the speed gate refuses a detection
+ * farther from the track's last detection than max_speed * elapsed + slack, over ground with a pose. */
+static void test_track_speed_gate_and_far_pairs(void **state)
+{
+    good_track_config_t cfg = g_cfg;
+    good_pose3_t T;
+    good_object_t o;
+    good_track_stats_t s;
+    size_t n;
+    (void)state;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    o = obj(10.0f, 0.0f, 0.0f, GOOD_CLASS_CYCLIST, 0.9f);
+    assert_int_equal(step(0, &o, 1, NULL, &n, &s), GOOD_OK);
+    o.box.center[0] = 25.0f; /* 15 m in 0.1 s */
+    assert_int_equal(step(100000, &o, 1, NULL, &n, &s), GOOD_OK);
+    assert_int_equal(s.n_matched, 0);
+    assert_int_equal(s.n_births, 1);
+
+    /* Pedestrian, no pose: limit 10 + 20 (ego) m/s, 0.1 s: 3 m + 1 m slack; gate_m 5 lets 4.5 m through */
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    o = obj(5.0f, 0.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, 0.9f);
+    o.box.size_m[0] = o.box.size_m[1] = 3.0f; /* large enough that GIoU keeps the pair above its threshold */
+    assert_int_equal(step(0, &o, 1, NULL, &n, &s), GOOD_OK);
+    o.box.center[0] = 9.5f;
+    assert_int_equal(step(100000, &o, 1, NULL, &n, &s), GOOD_OK);
+    assert_int_equal(s.n_speed_gated, 1);
+    assert_int_equal(s.n_matched, 0);
+    o.box.center[0] = 13.0f; /* 3.5 m from the new track's detection: within 4 m */
+    assert_int_equal(step(200000, &o, 1, NULL, &n, &s), GOOD_OK);
+    assert_int_equal(s.n_speed_gated, 0);
+    assert_int_equal(s.n_matched, 1);
+
+    /* with a pose the limit is over ground: 10 m/s * 0.1 s + 1 m = 2 m */
+    memset(&T, 0, sizeof T);
+    T.R[0] = T.R[4] = T.R[8] = 1.0f;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    o.box.center[0] = 5.0f;
+    assert_int_equal(step(0, &o, 1, &T, &n, &s), GOOD_OK);
+    o.box.center[0] = 7.5f;
+    assert_int_equal(step(100000, &o, 1, &T, &n, &s), GOOD_OK);
+    assert_int_equal(s.n_speed_gated, 1);
+    o.box.center[0] = 9.0f; /* 1.5 m from the track born at 7.5: matched; 4 m in 0.2 s from the first (> 3 m) */
+    assert_int_equal(step(200000, &o, 1, &T, &n, &s), GOOD_OK);
+    assert_int_equal(s.n_speed_gated, 1);
+    assert_int_equal(s.n_matched, 1);
+}
+
+/* The velocity is reported (velocity_valid) once the confirmed track has vel_min_hits detections, 0 before
+ * with its variance; above the class's limit it is clamped and counted. */
+static void test_track_velocity_valid_and_clamped(void **state)
+{
+    good_track_config_t cfg = g_cfg;
+    good_object_t o;
+    good_track_stats_t s;
+    size_t n;
+    int f;
+    (void)state;
+    cfg.cls[GOOD_CLASS_CAR].min_hits = 1;
+    cfg.cls[GOOD_CLASS_CAR].vel_min_hits = 3;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    for (f = 0; f < 8; f++) {
+        o = obj(10.0f + 1.0f * (float)f, 0.0f, 0.0f, GOOD_CLASS_CAR, 0.9f); /* 10 m/s */
+        assert_int_equal(step((int64_t)f * 100000, &o, 1, NULL, &n, &s), GOOD_OK);
+        assert_int_equal(n, 1);
+        assert_true(g_out[0].velocity_var > 0.0f);
+        if (f < 2) {
+            assert_int_equal(g_out[0].velocity_valid, 0);
+            assert_true(g_out[0].velocity[0] == 0.0f && g_out[0].velocity[1] == 0.0f);
+            assert_int_equal(s.n_vel_valid, 0);
+        } else {
+            assert_int_equal(g_out[0].velocity_valid, 1);
+            assert_int_equal(s.n_vel_valid, 1);
+            assert_int_equal(s.n_vel_clamped, 0);
+        }
+    }
+    good_assert_near_d(g_out[0].velocity[0], 10.0, 1.0);
+    /* the variance falls as detections come */
+    {
+        const float v7 = g_out[0].velocity_var;
+        o = obj(18.0f, 0.0f, 0.0f, GOOD_CLASS_CAR, 0.9f);
+        assert_int_equal(step(800000, &o, 1, NULL, &n, &s), GOOD_OK);
+        assert_true(g_out[0].velocity_var < v7);
+    }
+    /* limit 2 m/s over ground + 5 m/s for the sensor's own motion: 10 m/s is clamped to 7 */
+    cfg.cls[GOOD_CLASS_CAR].max_speed_mps = 2.0f;
+    cfg.ego_speed_max_mps = 5.0f;
+    cfg.gate_slack_m = 5.0f; /* the gate lets the 1 m steps through */
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    for (f = 0; f < 6; f++) {
+        o = obj(10.0f + 1.0f * (float)f, 0.0f, 0.0f, GOOD_CLASS_CAR, 0.9f);
+        assert_int_equal(step((int64_t)f * 100000, &o, 1, NULL, &n, &s), GOOD_OK);
+    }
+    assert_int_equal(s.n_vel_clamped, 1);
+    assert_int_equal(g_out[0].velocity_valid, 1);
+    good_assert_near_d(sqrt((double)g_out[0].velocity[0] * (double)g_out[0].velocity[0] +
+                            (double)g_out[0].velocity[1] * (double)g_out[0].velocity[1]), 7.0, 1e-4);
+}
+
+/* Temporal re-scoring and the track's mean size, by hand: raise (a weak frame of a consistent track lifted to
+ * the track's mean, a blip keeps its own score), mix (lowered by the hits ramp), noisy-OR; the mean l, w. */
+static void test_track_rescore_and_mean_size(void **state)
+{
+    good_track_config_t cfg = g_cfg;
+    good_object_t o;
+    good_track_stats_t s;
+    size_t n;
+    const float sc[3] = {0.9f, 0.9f, 0.3f};
+    const float len[3] = {0.8f, 1.0f, 0.6f};
+    int f;
+    (void)state;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_mode = GOOD_TRACK_RESCORE_RAISE;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_hits = 1;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].size_avg = 2;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    for (f = 0; f < 3; f++) {
+        good_object_t in[2];
+        in[0] = obj(5.0f + 0.1f * (float)f, 0.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, sc[f]);
+        in[0].box.size_m[0] = len[f];
+        in[1] = obj(-20.0f + 10.0f * (float)f, 8.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, 0.2f); /* a new blip each frame */
+        assert_int_equal(step((int64_t)f * 100000, in, 2, NULL, &n, &s), GOOD_OK);
+        assert_int_equal(n, 2);
+        good_assert_near_d(g_out[1].box.score, 0.2, 1e-6);
+    }
+    good_assert_near_d(g_out[0].box.score, 0.7, 1e-5); /* max(0.3, mean(0.9, 0.9, 0.3)) */
+    good_assert_near_d(g_out[0].box.size_m[0], 0.8, 1e-5); /* mean of 0.8, 1.0, 0.6 */
+    good_assert_near_d(g_out[0].box.size_m[2], 1.8, 1e-6); /* h: the detection's (size_avg 2) */
+
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 0.5f;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_mode = GOOD_TRACK_RESCORE_MIX;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_hits = 4;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].size_avg = 0;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    o = obj(5.0f, 0.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, 0.8f);
+    assert_int_equal(step(0, &o, 1, NULL, &n, &s), GOOD_OK);
+    good_assert_near_d(g_out[0].box.score, 0.5 * 0.8 + 0.5 * 0.8 * 0.25, 1e-6);
+    good_assert_near_d(g_out[0].box.size_m[0], 0.8, 1e-6);
+
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_mode = GOOD_TRACK_RESCORE_NOISY_OR;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_hits = 3;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    for (f = 0; f < 2; f++) {
+        o = obj(5.0f, 0.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, 0.5f);
+        assert_int_equal(step((int64_t)f * 100000, &o, 1, NULL, &n, &s), GOOD_OK);
+    }
+    good_assert_near_d(g_out[0].box.score, 0.75, 1e-6); /* 1 - (1 - 0.5)^2 */
+}
+
 static void test_track_config_rejected(void **state)
 {
     good_track_config_t c;
@@ -787,6 +945,24 @@ static void test_track_config_rejected(void **state)
     c = g_cfg; c.cls[2].tentative_score_scale = 1.5f;
     assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
     c = g_cfg; c.max_gap_s = -1.0f;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[1].max_speed_mps = NAN;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[1].vel_min_hits = 1;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[0].rescore_w = 1.1f;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[0].rescore_mode = 3;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[0].rescore_hits = 0;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[2].size_avg = 3;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.cls[2].p0_vel_m2s2 = -1.0f;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.gate_slack_m = INFINITY;
+    assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
+    c = g_cfg; c.ego_speed_max_mps = -1.0f;
     assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
     assert_int_equal(good_track_init(&g_st, &g_cfg), GOOD_OK);
 }
@@ -858,6 +1034,9 @@ int main(void)
         cmocka_unit_test(test_track_hungarian_and_greedy_against_brute_force),
         cmocka_unit_test(test_track_affinity_bounds_exact_where_it_matters),
         cmocka_unit_test(test_track_fallback_pairs_small_objects),
+        cmocka_unit_test(test_track_speed_gate_and_far_pairs),
+        cmocka_unit_test(test_track_velocity_valid_and_clamped),
+        cmocka_unit_test(test_track_rescore_and_mean_size),
         cmocka_unit_test(test_track_config_rejected),
         cmocka_unit_test(test_track_null_arguments_asserted),
         cmocka_unit_test(test_track_random_scene_accounting_zero_heap),

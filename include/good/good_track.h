@@ -77,6 +77,15 @@ typedef enum good_track_box {
     GOOD_TRACK_BOX_FILTERED = 1   /**< the Kalman-filtered box */
 } good_track_box_t;
 
+/** Temporal re-scoring (good_track_class_config_t::rescore_w, rescore_hits); m the track's mean detection
+ *  score, n its hits, H rescore_hits, w rescore_w, s this frame's detection score. */
+typedef enum good_track_rescore {
+    GOOD_TRACK_RESCORE_MIX = 0,   /**< (1 - w) s + w m min(1, n / H): may lower a weak track's score */
+    GOOD_TRACK_RESCORE_RAISE = 1, /**< max(s, the mix): a consistent track lifts a weak frame, nothing is lowered */
+    GOOD_TRACK_RESCORE_NOISY_OR = 2 /**< max(s, (1 - w) s + w (1 - (1 - m)^min(n, H))): n consistent detections
+                                        count as n independent pieces of evidence */
+} good_track_rescore_t;
+
 /** Per-class association and life-cycle parameters. */
 typedef struct good_track_class_config {
     uint8_t metric;      /**< good_track_metric_t */
@@ -99,6 +108,22 @@ typedef struct good_track_class_config {
     uint8_t box_output;  /**< good_track_box_t for matched confirmed tracks; default DETECTION */
     uint16_t coast_min_hits; /**< ... only when the track has at least this many hits (a long track is more
                                   likely real than a fresh one), >= 1 */
+    float max_speed_mps; /**< speed gate and limit in the tracker frame (over ground with a pose, relative to the
+                              sensor without): a detection farther from the track's last detection than
+                              max_speed_mps * elapsed + gate_slack_m is not associated to it, and a reported
+                              velocity above it is clamped (counted); 0: off; >= 0 */
+    uint8_t vel_min_hits; /**< velocity_valid only once the track has this many detections (and is confirmed);
+                               >= 2 */
+    uint8_t size_avg;    /**< a matched confirmed track's output box takes the track's mean size (the running mean of
+                              its detections' sizes) instead of the detection's: 0 no, 1 l, w and h, 2 l and w only */
+    float rescore_w;     /**< temporal re-scoring: output score = (1 - w) * detection score + w * track score *
+                              min(1, hits / rescore_hits), track score the running mean of its detections' scores
+                              (last 10, exponential after); 0: the detection's score; [0, 1] */
+    uint8_t rescore_hits; /**< hits at which the track score counts in full (a one-frame blip counts 1 / this),
+                               >= 1 */
+    uint8_t rescore_mode; /**< good_track_rescore_t: how the track score enters (mix, raise, raise by noisy-OR) */
+    float p0_vel_m2s2;   /**< initial variance of this class's velocity ((m/s)^2), > 0; 0: the global p0_vel_m2s2
+                              (AB3DMOT's 1e6: the first velocity is the raw difference of two detections) */
 } good_track_class_config_t;
 
 /** Tracker parameters (every field has a default: good_track_config_default). */
@@ -107,6 +132,9 @@ typedef struct good_track_config {
     uint16_t max_tracks;      /**< run-time limit <= GOOD_MAX_TRACKS */
     float coast_decay;        /**< score factor per missed frame of an emitted coasting track, in [0, 1] */
     float max_gap_s;          /**< a time step above this resets the tracks (s), > 0 */
+    float gate_slack_m;       /**< detection noise allowed on top of max_speed_mps * elapsed time (m), >= 0 */
+    float ego_speed_max_mps;  /**< without a pose, the sensor's own speed is in every relative velocity: the speed
+                                   gate and limit are max_speed_mps + this (m/s), >= 0 */
     /* Kalman noises, defaults equal to AB3DMOT's at 10 Hz (P0 = 10 I with 1e4 on the per-frame velocity,
      * Q = I with 0.01 on the per-frame velocity, R = I); process noise is q * dt. */
     float p0_pos_m2;          /**< initial variance of x, y, z (m^2), > 0 */
@@ -133,6 +161,10 @@ typedef struct good_track {
     uint16_t age;        /**< frames since birth */
     uint16_t misses;     /**< consecutive frames without a detection */
     bool confirmed;      /**< hits reached min_hits */
+    float score_mean;    /**< running mean of the associated detections' scores (last 10, exponential after) */
+    float size_mean[3];  /**< running mean of the associated detections' l, w, h (same weights) */
+    float hit_pos[3];    /**< centre of the last associated detection, tracker frame (m) */
+    int64_t hit_t_us;    /**< time of the last associated detection (us) */
 } good_track_t;
 
 /** Per-frame counters (see the accounting in the file comment). */
@@ -156,6 +188,9 @@ typedef struct good_track_stats {
     uint32_t n_out_tentative; /**< detections emitted for a tentative track (id 0, scaled score) */
     uint32_t n_out_untracked; /**< detections emitted without any track (birth refused) */
     uint32_t n_out_coast;     /**< coasting tracks emitted */
+    uint32_t n_speed_gated;   /**< track-detection pairs refused by the speed gate (max_speed_mps) */
+    uint32_t n_vel_clamped;   /**< reported velocities clamped to max_speed_mps */
+    uint32_t n_vel_valid;     /**< emitted objects with velocity_valid */
     uint32_t n_tracks;        /**< tracks alive after the step */
     float dt_s;               /**< time step used (s) */
 } good_track_stats_t;

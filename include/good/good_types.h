@@ -150,8 +150,12 @@ typedef struct good_object {
     int16_t idx_2d;     /**< index of the 2D input box in its camera's list, -1 if none */
     uint8_t refine_status; /**< 0 not refined, 1 refined, 2 refine failed (input box kept), 3 not refined by the refine gates */
     uint32_t track_id;  /**< 0 when not tracked */
-    float velocity[3];  /**< velocity (m/s) on the axes of box's frame (LiDAR): over ground when the tracker is given poses, else relative to the sensor; 0 when not tracked */
+    float velocity[3];  /**< velocity (m/s) on the axes of box's frame (LiDAR): over ground when the tracker is given poses, else relative to the sensor; 0 unless velocity_valid */
+    float velocity_var; /**< variance of each horizontal velocity component ((m/s)^2, the mean of the filter's vx and vy
+                             variances) of the track, also before velocity_valid; 0 when not tracked */
     uint16_t age;       /**< frames since the track's birth (0 when not tracked) */
+    uint8_t velocity_valid; /**< 1: velocity is the track's estimate (confirmed, at least vel_min_hits detections, within
+                                 the class's max_speed_mps); 0: not estimated yet, velocity is 0 */
 } good_object_t;
 
 #ifdef __cplusplus

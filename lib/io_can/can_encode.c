@@ -154,9 +154,9 @@ static float field_value(const good_object_t *o, unsigned f)
     case GOOD_CAN_F_HEIGHT: return o->box.size_m[2];
     case GOOD_CAN_F_YAW: return o->box.yaw;
     case GOOD_CAN_F_SCORE: return o->box.score;
-    /* velocity comes from the tracker: not available (invalid) for an untracked object */
-    case GOOD_CAN_F_VX: return o->track_id != 0u ? o->velocity[0] : NAN;
-    case GOOD_CAN_F_VY: return o->track_id != 0u ? o->velocity[1] : NAN;
+    /* velocity comes from the tracker: not available (invalid) until the track has estimated it */
+    case GOOD_CAN_F_VX: return o->velocity_valid != 0u ? o->velocity[0] : NAN;
+    case GOOD_CAN_F_VY: return o->velocity_valid != 0u ? o->velocity[1] : NAN;
     default: return NAN;
     }
 }
@@ -210,7 +210,7 @@ static void encode_object(const good_object_t *o, uint32_t index, const good_can
         }
         if (is_raw_field(s->field)) {
             raw = raw_field(o, s->field, index, fl);
-        } else if ((s->field == GOOD_CAN_F_VX || s->field == GOOD_CAN_F_VY) && o->track_id == 0u) {
+        } else if ((s->field == GOOD_CAN_F_VX || s->field == GOOD_CAN_F_VY) && o->velocity_valid == 0u) {
             raw = (1u << s->bits) - 1u; /* not available: not a NaN of the input */
         } else {
             raw = phys_to_raw(field_value(o, s->field), s, fl);

@@ -334,6 +334,8 @@ good_status_t good_lcm_io_encode_objects(good_lcm_io_t *io, int64_t t_us, int64_
         wo->refine_status = (int8_t)o->refine_status;
         wo->track_id = (int32_t)o->track_id;
         memcpy(wo->velocity, o->velocity, sizeof wo->velocity);
+        wo->velocity_var = o->velocity_var;
+        wo->velocity_valid = (int8_t)(o->velocity_valid != 0u);
         wo->age = (int32_t)o->age;
     }
     /* the unused tail is encoded too (fixed size): keep it deterministic */
@@ -610,6 +612,8 @@ good_status_t good_lcm_decode_objects(const void *data, size_t len, void *scratc
         o->refine_status = (uint8_t)wo->refine_status;
         o->track_id = (uint32_t)wo->track_id;
         memcpy(o->velocity, wo->velocity, sizeof o->velocity);
+        o->velocity_var = wo->velocity_var;
+        o->velocity_valid = (uint8_t)(wo->velocity_valid != 0);
         o->age = (uint16_t)(wo->age < 0 ? 0 : (wo->age > 65535 ? 65535 : wo->age));
     }
     /* cppcheck-suppress knownConditionTrueFalse ; false positive: the count can exceed the capacity (docs/STATIC_ANALYSIS.md) */

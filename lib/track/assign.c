@@ -11,10 +11,39 @@
 
 #define AFF_INF 1e30f
 
-/* The metric's floor: what a pair that cannot be associated gets. */
+/* The metric's floor: what a pair that cannot be associated gets. For the distance it is below the threshold
+ * (minus the larger of gate_m and the threshold's distance, minus 1 m): -gate_m alone equals the threshold when
+ * gate_m is the threshold's distance (Cyclist: 6 m), and then a pair of any distance was kept. */
 static float floor_of(const good_track_class_config_t *k)
 {
-    return k->metric == GOOD_TRACK_IOU_3D ? 0.0f : k->metric == GOOD_TRACK_GIOU_3D ? -1.0f : -k->gate_m;
+    return k->metric == GOOD_TRACK_IOU_3D ? 0.0f
+           : k->metric == GOOD_TRACK_GIOU_3D ? -1.0f
+                                              : fminf(-k->gate_m, k->threshold) - 1.0f;
+}
+
+/* The value of a pair refused by the speed gate: strictly below the threshold, whatever the metric. */
+static float refused_of(const good_track_class_config_t *k)
+{
+    return fminf(floor_of(k), k->threshold) - 1.0f;
+}
+
+/* true when detection b is farther from track t's last detection than the class's speed limit allows in the
+ * time since it (v_max * elapsed + gate_slack_m, bird's-eye) */
+static bool speed_gated(const good_track_state_t *st, const good_track_t *t, const good_box3d_t *b, float v_max)
+{
+    double el;
+    float dx, dy, r;
+    if (!(v_max > 0.0f) || t->hits == 0u) {
+        return false;
+    }
+    el = (double)(st->t_last_us - t->hit_t_us) * 1e-6;
+    if (!(el > 0.0)) {
+        return false; /* same timestamp: the distance gate alone */
+    }
+    dx = b->center[0] - t->hit_pos[0];
+    dy = b->center[1] - t->hit_pos[1];
+    r = (float)((double)v_max * el) + st->cfg->gate_slack_m;
+    return dx * dx + dy * dy > r * r;
 }
 
 /*
@@ -215,6 +244,7 @@ static void associate_class(good_track_state_t *st, int c, int n_det, good_track
     const good_track_class_config_t *k = &st->cfg->cls[c];
     int16_t *ri = st->ri, *ci = st->ci;
     int16_t r2c[GOOD_MAX_TRACKS];
+    const float v_max = good_track_speed_limit(st, k);
     good_box3d_t pb;
     int nt = 0, nd = 0, i, j;
     for (i = 0; i < st->n_tracks; i++) {
@@ -231,9 +261,15 @@ static void associate_class(good_track_state_t *st, int c, int n_det, good_track
         return;
     }
     for (i = 0; i < nt; i++) {
-        good_track_kf_box(&st->tracks[ri[i]], &pb);
+        const good_track_t *t = &st->tracks[ri[i]];
+        good_track_kf_box(t, &pb);
         for (j = 0; j < nd; j++) {
-            st->aff[i * nd + j] = good_track_affinity(k, &pb, &st->det[ci[j]]);
+            float a = good_track_affinity(k, &pb, &st->det[ci[j]]);
+            if (a >= k->threshold && speed_gated(st, t, &st->det[ci[j]], v_max)) {
+                a = refused_of(k);
+                s->n_speed_gated++;
+            }
+            st->aff[i * nd + j] = a;
         }
     }
     good_track_solve(st, st->aff, nt, nd, k->threshold, k->assign, r2c);
@@ -263,7 +299,8 @@ static void associate_class(good_track_state_t *st, int c, int n_det, good_track
             const good_track_t *t = &st->tracks[ri[i]];
             for (j = 0; j < md; j++) {
                 const float dx = t->x[0] - st->det[ci[j]].center[0], dy = t->x[1] - st->det[ci[j]].center[1];
-                st->aff[i * md + j] = -sqrtf(dx * dx + dy * dy);
+                st->aff[i * md + j] = speed_gated(st, t, &st->det[ci[j]], v_max) ? -AFF_INF
+                                                                                  : -sqrtf(dx * dx + dy * dy);
             }
         }
         assign_greedy(st, st->aff, mt, md, -k->fallback_m, r2c);

@@ -23,6 +23,61 @@ static void box_to_sensor(const good_pose3_t *T, const good_box3d_t *b, good_box
     o->yaw = good_wrap_pi(atan2f(R[1] * c + R[4] * s, R[0] * c + R[3] * s));
 }
 
+/* The score a track's detection (score s) is emitted with: temporal re-scoring (rescore_w), see good_track.h. */
+static float track_score(const good_track_class_config_t *k, const good_track_t *t, float s)
+{
+    float ramp, r;
+    if (!(k->rescore_w > 0.0f)) {
+        return s;
+    }
+    if (k->rescore_mode == GOOD_TRACK_RESCORE_NOISY_OR) {
+        const unsigned n = t->hits < k->rescore_hits ? t->hits : k->rescore_hits;
+        float miss = 1.0f;
+        unsigned i;
+        for (i = 0; i < n; i++) { /* bounded by rescore_hits (uint8) */
+            miss *= 1.0f - t->score_mean;
+        }
+        r = (1.0f - k->rescore_w) * s + k->rescore_w * (1.0f - miss);
+    } else {
+        ramp = (float)t->hits / (float)k->rescore_hits;
+        ramp = ramp < 1.0f ? ramp : 1.0f;
+        r = (1.0f - k->rescore_w) * s + k->rescore_w * t->score_mean * ramp;
+        if (k->rescore_mode == GOOD_TRACK_RESCORE_MIX) {
+            return r;
+        }
+    }
+    return r > s ? r : s;
+}
+
+static void vel_to_sensor(const good_pose3_t *T, const float v[3], float o[3]);
+
+/* The velocity fields of o from track t: valid once confirmed with vel_min_hits detections; clamped to the
+ * speed limit (counted); 0 while not valid. velocity_var is the filter's, also before. */
+static void put_velocity(const good_track_state_t *st, const good_track_t *t, const good_pose3_t *T, good_object_t *o,
+                         good_track_stats_t *s)
+{
+    const good_track_class_config_t *k = &st->cfg->cls[t->class_id];
+    const float v_max = good_track_speed_limit(st, k);
+    float v[3] = {t->x[7], t->x[8], t->x[9]};
+    const float sp = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    o->velocity_var = 0.5f * (t->P[7 * GOOD_TRACK_NX + 7] + t->P[8 * GOOD_TRACK_NX + 8]);
+    o->velocity[0] = o->velocity[1] = o->velocity[2] = 0.0f;
+    o->velocity_valid = 0u;
+    if (!t->confirmed || t->hits < k->vel_min_hits || !isfinite(sp)) {
+        return;
+    }
+    if (v_max > 0.0f && sp > v_max) {
+        const float f = v_max / sp;
+        v[0] *= f;
+        v[1] *= f;
+        v[2] *= f;
+        s->n_vel_clamped++;
+    }
+    vel_to_sensor(T, v, o->velocity);
+    o->velocity_valid = 1u;
+    s->n_vel_valid++;
+}
+
 static void vel_to_sensor(const good_pose3_t *T, const float v[3], float o[3])
 {
     int i;
@@ -47,8 +102,12 @@ static void drop_lowest(good_track_state_t *st, int n_det, size_t out_cap, good_
     int j;
     for (j = 0; j < n_det; j++) {
         float sc = st->det[j].score;
-        if (st->det_trk[j] >= 0 && !st->tracks[st->det_trk[j]].confirmed) {
-            sc *= cfg->cls[st->det[j].class_id].tentative_score_scale;
+        if (st->det_trk[j] >= 0) {
+            const good_track_t *t = &st->tracks[st->det_trk[j]];
+            sc = track_score(&cfg->cls[t->class_id], t, sc);
+            if (!t->confirmed) {
+                sc *= cfg->cls[t->class_id].tentative_score_scale;
+            }
         }
         kept = good_select_top(st->hu, st->ri, kept, out_cap, sc, (int16_t)j);
         st->hused[j] = 0u;
@@ -89,18 +148,22 @@ bool good_track_emit(good_track_state_t *st, const good_object_t *in, int n_det,
         o->track_id = 0;
         o->age = 0;
         o->velocity[0] = o->velocity[1] = o->velocity[2] = 0.0f;
+        o->velocity_var = 0.0f;
+        o->velocity_valid = 0u;
         if (ti < 0) {
             s->n_out_untracked++;
             continue;
         }
         {
             const good_track_t *t = &st->tracks[ti];
-            vel_to_sensor(T, &t->x[7], o->velocity);
+            const good_track_class_config_t *kc = &cfg->cls[t->class_id];
+            put_velocity(st, t, T, o, s);
             o->age = t->age;
+            o->box.score = track_score(kc, t, o->box.score);
             if (t->confirmed) {
                 o->track_id = t->id;
                 s->n_out_confirmed++;
-                if (cfg->cls[t->class_id].box_output == GOOD_TRACK_BOX_FILTERED) {
+                if (kc->box_output == GOOD_TRACK_BOX_FILTERED) {
                     good_box3d_t b;
                     good_track_kf_box(t, &b);
                     b.score = o->box.score;
@@ -110,8 +173,13 @@ bool good_track_emit(good_track_state_t *st, const good_object_t *in, int n_det,
                         o->box = b;
                     }
                 }
+                if (kc->size_avg != 0u) {
+                    o->box.size_m[0] = t->size_mean[0];
+                    o->box.size_m[1] = t->size_mean[1];
+                    o->box.size_m[2] = kc->size_avg == 1u ? t->size_mean[2] : o->box.size_m[2];
+                }
             } else {
-                o->box.score *= cfg->cls[t->class_id].tentative_score_scale;
+                o->box.score *= kc->tentative_score_scale;
                 s->n_out_tentative++;
             }
         }
@@ -121,7 +189,7 @@ bool good_track_emit(good_track_state_t *st, const good_object_t *in, int n_det,
         const good_track_t *t = &st->tracks[i];
         good_object_t *o;
         good_box3d_t b;
-        float sc = t->last.box.score;
+        float sc = track_score(&cfg->cls[t->class_id], t, t->last.box.score);
         uint16_t m;
         if (t->misses == 0 || t->misses > cfg->cls[t->class_id].emit_coast_frames || !t->confirmed ||
             t->hits < cfg->cls[t->class_id].coast_min_hits) {
@@ -153,7 +221,7 @@ bool good_track_emit(good_track_state_t *st, const good_object_t *in, int n_det,
         o->refine_status = 0;
         o->track_id = t->id;
         o->age = t->age;
-        vel_to_sensor(T, &t->x[7], o->velocity);
+        put_velocity(st, t, T, o, s);
         nc++;
     }
     s->n_out_coast = (uint32_t)nc;

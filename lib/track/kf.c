@@ -25,6 +25,7 @@ void good_track_kf_box(const good_track_t *t, good_box3d_t *b)
 
 void good_track_kf_init(const good_track_config_t *cfg, good_track_t *t, const good_box3d_t *b)
 {
+    const float p0v = cfg->cls[b->class_id].p0_vel_m2s2 > 0.0f ? cfg->cls[b->class_id].p0_vel_m2s2 : cfg->p0_vel_m2s2;
     int i;
     (void)memset(t->x, 0, sizeof t->x);
     (void)memset(t->P, 0, sizeof t->P);
@@ -38,7 +39,7 @@ void good_track_kf_init(const good_track_config_t *cfg, good_track_t *t, const g
     for (i = 0; i < 3; i++) {
         t->P[i * NX + i] = cfg->p0_pos_m2;
         t->P[(4 + i) * NX + 4 + i] = cfg->p0_size_m2;
-        t->P[(7 + i) * NX + 7 + i] = cfg->p0_vel_m2s2;
+        t->P[(7 + i) * NX + 7 + i] = p0v;
     }
     t->P[3 * NX + 3] = cfg->p0_yaw_rad2;
 }
@@ -120,6 +121,35 @@ static bool kf_update(const good_track_config_t *cfg, good_track_t *t, const goo
     return true;
 }
 
+float good_track_speed_limit(const good_track_state_t *st, const good_track_class_config_t *k)
+{
+    if (!(k->max_speed_mps > 0.0f)) {
+        return 0.0f;
+    }
+    return k->max_speed_mps + (st->had_pose ? 0.0f : st->cfg->ego_speed_max_mps);
+}
+
+void good_track_note_hit(good_track_t *t, const good_box3d_t *b, int64_t t_us)
+{
+    /* running mean over the first 10 hits, then exponential with weight 0.1 */
+    const float w = 1.0f / (float)(t->hits < 10u ? (t->hits > 0u ? t->hits : 1u) : 10u);
+    int i;
+    if (t->hits <= 1u) {
+        t->score_mean = b->score;
+    } else {
+        t->score_mean += w * (b->score - t->score_mean);
+    }
+    for (i = 0; i < 3; i++) {
+        if (t->hits <= 1u) {
+            t->size_mean[i] = b->size_m[i];
+        } else {
+            t->size_mean[i] += w * (b->size_m[i] - t->size_mean[i]);
+        }
+        t->hit_pos[i] = b->center[i];
+    }
+    t->hit_t_us = t_us;
+}
+
 void good_track_predict(good_track_state_t *st, float dt)
 {
     const good_track_config_t *cfg = st->cfg;
@@ -153,6 +183,7 @@ void good_track_update(good_track_state_t *st, const good_object_t *in)
         if (t->hits < UINT16_MAX) {
             t->hits++;
         }
+        good_track_note_hit(t, &st->det[d], st->t_last_us);
         t->misses = 0;
         t->last = in[st->det_src[d]];
         t->confirmed = t->confirmed || t->hits >= cfg->cls[t->class_id].min_hits ||

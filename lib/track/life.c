@@ -83,6 +83,7 @@ void good_track_births(good_track_state_t *st, const good_object_t *in, int n_de
         st->next_id = st->next_id == UINT32_MAX ? 1u : st->next_id + 1u;
         t->class_id = st->det[bd].class_id;
         t->hits = 1;
+        good_track_note_hit(t, &st->det[bd], st->t_last_us);
         t->confirmed = cfg->cls[t->class_id].min_hits <= 1 || st->det[bd].score >= cfg->cls[t->class_id].confirm_score;
         t->last = in[st->det_src[bd]];
         st->trk_det[slot] = (int16_t)bd;

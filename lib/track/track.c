@@ -39,7 +39,23 @@ void good_track_config_default(good_track_config_t *cfg)
         k->emit_coast_frames = 0;
         k->coast_min_hits = 1;
         k->box_output = GOOD_TRACK_BOX_DETECTION;
+        k->max_speed_mps = 20.0f; /* over ground; Car 60, Pedestrian 10 below */
+        k->vel_min_hits = 3;
+        k->size_avg = 0;
+        k->rescore_w = 0.0f;
+        k->rescore_hits = 1;
+        k->rescore_mode = GOOD_TRACK_RESCORE_RAISE;
+        k->p0_vel_m2s2 = 0.0f; /* the global (AB3DMOT) */
     }
+    cfg->cls[GOOD_CLASS_CAR].max_speed_mps = 60.0f;
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].max_speed_mps = 10.0f;
+    /* velocity prior: sigma = a physical speed of the class instead of AB3DMOT's 1000 m/s (the first velocity then
+     * is not the raw difference of two detections). Measured on the dev sequences (eval_velocity.py, in-sample;
+     * docs/stages/track.md): Pedestrian reported speeds over 10 m/s 38 -> 10, p95 error 1.52 -> 1.71 m/s, HOTA
+     * 40.60 -> 40.80; Cyclist over 20 m/s 13 -> 0 (sigma 20 m/s: 8); Car (60 m/s) unchanged within 0.01 */
+    cfg->cls[GOOD_CLASS_CAR].p0_vel_m2s2 = 3600.0f;
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].p0_vel_m2s2 = 100.0f;
+    cfg->cls[GOOD_CLASS_CYCLIST].p0_vel_m2s2 = 100.0f;
     cfg->cls[GOOD_CLASS_CAR].tentative_score_scale = 1.0f; /* < 1 cost Car AP (-0.06 at 0.5) */
     cfg->cls[GOOD_CLASS_CAR].confirm_score = 0.9f; /* dev sequences: Car HOTA 74.71 -> 75.98 (IDSW 105 -> 184) */
     cfg->cls[GOOD_CLASS_PEDESTRIAN].tentative_score_scale = 1.0f; /* min_hits 1: never tentative */
@@ -48,13 +64,23 @@ void good_track_config_default(good_track_config_t *cfg)
     cfg->cls[GOOD_CLASS_PEDESTRIAN].min_hits = 1;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].max_age = 4;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].gate_m = 5.0f;
+    /* temporal rungs, leave-one-sequence-out folds (crossval.py --family track-temporal-ped --objective ped, 10 of
+     * 11 folds; docs/stages/track.md): the track's mean score raises a weak frame, the footprint from the track's
+     * mean l, w. In-sample over no tracker: 3D moderate +0.34, BEV moderate +5.47, no cell lower */
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].size_avg = 2;
     cfg->cls[GOOD_CLASS_CYCLIST].metric = GOOD_TRACK_DIST_3D;
     cfg->cls[GOOD_CLASS_CYCLIST].threshold = -6.0f;
     cfg->cls[GOOD_CLASS_CYCLIST].max_age = 2; /* leave-one-sequence-out folds, all 11 (crossval.py --family track-rules): Cyclist 3D mod +0.95 -> +1.84 over no tracker; 4 before */
     cfg->cls[GOOD_CLASS_CYCLIST].gate_m = 6.0f;
+    /* --family track-temporal-cyc --objective cyc, 8 of 11 folds: a confirmed track missed for one frame emits its
+     * prediction at half score. In-sample over no tracker: 3D moderate +4.87, BEV moderate +5.22, no cell lower */
+    cfg->cls[GOOD_CLASS_CYCLIST].emit_coast_frames = 1;
     cfg->max_tracks = GOOD_MAX_TRACKS;
     cfg->coast_decay = 0.5f;
     cfg->max_gap_s = 1.0f;
+    cfg->gate_slack_m = 1.0f;
+    cfg->ego_speed_max_mps = 20.0f;
     /* AB3DMOT at 10 Hz: P0 = 10 (x..h), 10 * 1000 (m/frame)^2 on velocity = 1e6 (m/s)^2;
      * Q = 1 per frame (10 per s), 0.01 (m/frame)^2 per frame on velocity = 1 (m/s)^2 per frame; R = 1 */
     cfg->p0_pos_m2 = 10.0f;
@@ -94,7 +120,9 @@ good_status_t good_track_init(good_track_state_t *st, const good_track_config_t 
         if (k->metric > GOOD_TRACK_DIST_3D || k->assign > GOOD_TRACK_HUNGARIAN || !isfinite(k->threshold) ||
             !pos_finite(k->gate_m) || !nonneg_finite(k->fallback_m) || k->min_hits < 1 || k->max_age < 1 ||
             !unit_interval(k->tentative_score_scale) || !(k->confirm_score >= 0.0f) || k->coast_min_hits < 1 ||
-            k->box_output > GOOD_TRACK_BOX_FILTERED) {
+            k->box_output > GOOD_TRACK_BOX_FILTERED || !nonneg_finite(k->max_speed_mps) || k->vel_min_hits < 2 ||
+            k->size_avg > 2u || k->rescore_mode > GOOD_TRACK_RESCORE_NOISY_OR || !unit_interval(k->rescore_w) || k->rescore_hits < 1 ||
+            !nonneg_finite(k->p0_vel_m2s2)) {
             return GOOD_ERR_INVAL;
         }
         if (k->metric == GOOD_TRACK_IOU_3D && (k->threshold < 0.0f || k->threshold > 1.0f)) {
@@ -109,7 +137,7 @@ good_status_t good_track_init(good_track_state_t *st, const good_track_config_t 
     }
     if (cfg->max_tracks < 1 || cfg->max_tracks > GOOD_MAX_TRACKS ||
         !unit_interval(cfg->coast_decay) ||
-        !pos_finite(cfg->max_gap_s) || !pos_finite(cfg->p0_pos_m2) || !pos_finite(cfg->p0_yaw_rad2) ||
+        !pos_finite(cfg->max_gap_s) || !nonneg_finite(cfg->gate_slack_m) || !nonneg_finite(cfg->ego_speed_max_mps) || !pos_finite(cfg->p0_pos_m2) || !pos_finite(cfg->p0_yaw_rad2) ||
         !pos_finite(cfg->p0_size_m2) || !pos_finite(cfg->p0_vel_m2s2) || !nonneg_finite(cfg->q_pos_m2_per_s) ||
         !nonneg_finite(cfg->q_yaw_rad2_per_s) || !nonneg_finite(cfg->q_size_m2_per_s) ||
         !nonneg_finite(cfg->q_vel_m2s2_per_s) || !pos_finite(cfg->r_pos_m2) || !pos_finite(cfg->r_yaw_rad2) ||

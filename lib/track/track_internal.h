@@ -18,6 +18,14 @@ void good_track_solve(good_track_state_t *st, const float *A, int nr, int nc, fl
  *  get the metric's floor instead of their value; pairs that can get their exact value). */
 float good_track_affinity(const good_track_class_config_t *k, const good_box3d_t *a, const good_box3d_t *b);
 
+/** The speed limit of class config k in this frame (m/s): max_speed_mps, plus ego_speed_max_mps when the frame has
+ *  no pose (relative velocities); 0 when off. */
+float good_track_speed_limit(const good_track_state_t *st, const good_track_class_config_t *k);
+
+/** Fold the detection b (tracker frame) at time t_us into track t's running means and last-hit record (the
+ *  first hit when t->hits == 1). */
+void good_track_note_hit(good_track_t *t, const good_box3d_t *b, int64_t t_us);
+
 /* ---- kf.c: the Kalman filter ---- */
 
 /** The box of track t from its state (sizes at least 1 mm, yaw wrapped; score and class of its last

@@ -110,7 +110,7 @@ int can_out_open(can_out_t *c)
             return -1;
         }
         fputs("# frame obj_index class provenance track_id x y z vx vy length width height yaw score "
-              "(the values encoded, LiDAR frame; vx vy nan when not tracked)\n",
+              "(the values encoded, LiDAR frame; vx vy nan while the velocity is not valid)\n",
               c->ref);
     }
     if (c->iface != NULL) {
@@ -162,8 +162,8 @@ int can_out_frame(can_out_t *c, const good_object_t *objs, size_t n, int64_t t_u
         uint32_t fc = c->enc.stats.frames - 1u;
         for (k = 0; k < c->frame.n_objects; k++) {
             const good_object_t *o = &objs[c->frame.src[k]];
-            double vx = o->track_id != 0 ? (double)o->velocity[0] : (double)NAN;
-            double vy = o->track_id != 0 ? (double)o->velocity[1] : (double)NAN;
+            double vx = o->velocity_valid != 0u ? (double)o->velocity[0] : (double)NAN;
+            double vy = o->velocity_valid != 0u ? (double)o->velocity[1] : (double)NAN;
             fprintf(c->ref, "%u %zu %d %u %u %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", fc, k,
                     o->box.class_id, o->provenance, o->track_id, (double)o->box.center[0], (double)o->box.center[1],
                     (double)o->box.center[2], vx, vy, (double)o->box.size_m[0], (double)o->box.size_m[1],

@@ -28,7 +28,9 @@ void fuse_cli_usage(FILE *f)
           "              --track-box detection|filtered  --track-assign greedy|hungarian (every class)\n"
           "              --track-tentative-scale S  --track-coast N  --track-coast-decay D  --track-fallback M\n"
           "              --track-class CLASS.FIELD=V (min_hits max_age coast coast_min_hits\n"
-          "              confirm tentative fallback threshold filtered=0|1)\n"
+          "              confirm tentative fallback threshold filtered=0|1 max_speed vel_min_hits\n"
+          "              size_avg=0|1|2 rescore=W rescore_hits=N rescore_mode=0|1|2 (mix raise noisy-or) p0_vel=V)\n"
+          "              --track-p0-vel V ((m/s)^2)  --track-gate-slack M  --track-ego-speed V (m/s)\n"
           "              --stats FILE  --objects FILE (provenance per result line)  --quiet\n",
           f);
 }
@@ -176,10 +178,20 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
         else if (FIELD("tentative")) k->tentative_score_scale = strtof(eq + 1, NULL);
         else if (FIELD("fallback")) k->fallback_m = strtof(eq + 1, NULL);
         else if (FIELD("threshold")) k->threshold = strtof(eq + 1, NULL);
+        else if (FIELD("max_speed")) k->max_speed_mps = strtof(eq + 1, NULL);
+        else if (FIELD("vel_min_hits")) k->vel_min_hits = (uint8_t)atoi(eq + 1);
+        else if (FIELD("size_avg")) k->size_avg = (uint8_t)atoi(eq + 1);
+        else if (FIELD("rescore")) k->rescore_w = strtof(eq + 1, NULL);
+        else if (FIELD("rescore_hits")) k->rescore_hits = (uint8_t)atoi(eq + 1);
+        else if (FIELD("p0_vel")) k->p0_vel_m2s2 = strtof(eq + 1, NULL);
+        else if (FIELD("rescore_mode")) k->rescore_mode = (uint8_t)atoi(eq + 1);
         else goto bad;
 #undef FIELD
     }
     else if (ARG("--track-coast-decay")) o->track_cfg.coast_decay = strtof(v, NULL);
+    else if (ARG("--track-p0-vel")) o->track_cfg.p0_vel_m2s2 = strtof(v, NULL);
+    else if (ARG("--track-gate-slack")) o->track_cfg.gate_slack_m = strtof(v, NULL);
+    else if (ARG("--track-ego-speed")) o->track_cfg.ego_speed_max_mps = strtof(v, NULL);
     else if (ARG("--track-fallback")) {
         int c;
         for (c = 0; c < GOOD_MAX_CLASSES; c++) o->track_cfg.cls[c].fallback_m = strtof(v, NULL);

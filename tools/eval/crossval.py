@@ -139,6 +139,47 @@ KINDS = ("3d", "bev")
 DIFFS = ("easy", "moderate", "hard")
 
 
+
+def _tc(cls, *kv):
+    """--track-class arguments of one class"""
+    out = []
+    for x in kv:
+        out += ["--track-class", f"{cls}.{x}"]
+    return out
+
+
+# The tracker's temporal rungs (issue 14), one family per class: the tracker handles each class on its own
+# (association, life cycle and output per class), so a class's rung moves only that class's AP and the three
+# choices combine. Reference: no tracker (the detection output the tracker may not make worse). Run each with
+# its own --objective (car, ped, cyc).
+for _cls, _key in (("Car", "car"), ("Pedestrian", "ped"), ("Cyclist", "cyc")):
+    _t1 = _tc(_cls, "tentative=1")  # the detection's own score while tentative (Car, Pedestrian: already)
+    FAMILIES[f"track-temporal-{_key}"] = [
+        ("no-track", ["--no-track"]),
+        ("default", []),
+        ("tentative-1", _t1),
+        ("raise-0.5", _t1 + _tc(_cls, "rescore=0.5")),
+        ("raise-1", _t1 + _tc(_cls, "rescore=1")),
+        ("raise-1-h3", _t1 + _tc(_cls, "rescore=1", "rescore_hits=3")),
+        ("mix-0.3", _t1 + _tc(_cls, "rescore=0.3", "rescore_mode=0")),
+        ("noisy-or-1-h3", _t1 + _tc(_cls, "rescore=1", "rescore_mode=2", "rescore_hits=3")),
+        ("noisy-or-0.5-h3", _t1 + _tc(_cls, "rescore=0.5", "rescore_mode=2", "rescore_hits=3")),
+        ("coast-1", _t1 + _tc(_cls, "coast=1")),
+        ("coast-1-d0.8", _t1 + _tc(_cls, "coast=1") + ["--track-coast-decay", "0.8"]),
+        ("size-lwh", _t1 + _tc(_cls, "size_avg=1")),
+        ("size-lw", _t1 + _tc(_cls, "size_avg=2")),
+        ("raise-1+coast-1", _t1 + _tc(_cls, "rescore=1", "coast=1")),
+        ("raise-1+size-lw", _t1 + _tc(_cls, "rescore=1", "size_avg=2")),
+    ]
+# the Cyclist's tentative score scale (0.5) kept under the rungs too
+FAMILIES["track-temporal-cyc"] += [
+    ("default+raise-1", _tc("Cyclist", "rescore=1")),
+    ("default+noisy-or-1-h3", _tc("Cyclist", "rescore=1", "rescore_mode=2", "rescore_hits=3")),
+    ("default+coast-1", _tc("Cyclist", "coast=1")),
+    ("default+size-lw", _tc("Cyclist", "size_avg=2")),
+]
+
+
 def seqs_of(root):
     return [ln.split()[0] for ln in open(os.path.join(root, "seqmaps", "dev.seqmap")) if ln.strip()]
 

@@ -6,7 +6,7 @@
                      [--extra "ARGS"] [--half-window K] [--out DIR]
 
 Runs good-kitti per sequence (the tracker on, as by default) with --can-ref, whose lines give each output
-object's track id and its velocity on the LiDAR axes, unclamped (NaN for untracked objects). The reference:
+object's track id and its velocity on the LiDAR axes, as encoded before the CAN scaling (NaN while not valid). The reference:
 each labelled track's geometric centre in the LiDAR frame (label_02 bottom centre + h / 2, through
 calib's R0_rect * Tr_velo_to_cam inverse), differentiated over the frame times (10 Hz) by a central
 difference over +-K frames (K = 2: smoothed over 5 frames; one-sided where the track starts or ends; no
@@ -14,7 +14,10 @@ velocity for a track seen in one frame). KITTI here has no ego poses, so both ar
 sensor, as the tracker's are without a pose input. A tracked object is paired with the nearest labelled
 object of its class in its frame within 2 m (bird's-eye centre, one-to-one, nearest first; Car also takes
 Van). Per class: the paired count, the speed error |v - v_gt| median and p95 (m/s), and over every reported
-velocity the count above the physical limit (Car 60, Pedestrian 10, Cyclist 20 m/s) and the largest.
+velocity the count above the physical limit (Car 60, Pedestrian 10, Cyclist 20 m/s), how many of those have
+no labelled object beside them (paired, 2 m) whose reference speed is over the limit too (a ghost: in the
+sensor frame a pedestrian passed at 12 m/s is real), the labelled objects over the limit, and the largest.
+Only valid velocities are reported (can-ref gives NaN until the track has estimated its velocity).
 """
 import argparse
 import os
@@ -76,14 +79,20 @@ def tracked(ref_path):
     return out
 
 
-def pair(est, gt, cls, dist=2.0):
+def pair(est, gt, cls, dist=2.0, with_ref=False):
+    """Speed errors of the class's tracked objects paired with its labelled ones; with_ref: (error, estimated
+    speed, reference speed) triples."""
     e = [o for o in est if o[0] == cls]
     g = [o for o in gt if o[0] == cls]
     if not e or not g:
         return []
     d = np.hypot(np.array([o[1] for o in e])[:, None] - np.array([o[1] for o in g])[None, :],
                  np.array([o[2] for o in e])[:, None] - np.array([o[2] for o in g])[None, :])
-    return [float(np.hypot(e[i][3] - g[j][3], e[i][4] - g[j][4])) for i, j in kitti_eval.nearest_pairs(d, dist)]
+    out = []
+    for i, j in kitti_eval.nearest_pairs(d, dist):
+        err = float(np.hypot(e[i][3] - g[j][3], e[i][4] - g[j][4]))
+        out.append((err, float(np.hypot(e[i][3], e[i][4])), float(np.hypot(g[j][3], g[j][4]))) if with_ref else err)
+    return out
 
 
 def main():
@@ -105,6 +114,8 @@ def main():
     err = {c: [] for c in LIMIT}
     speeds = {c: [] for c in LIMIT}
     over = {c: {} for c in LIMIT}
+    ghosts = {c: 0 for c in LIMIT}     # over the limit, and no labelled object beside it is over it
+    ref_over = {c: 0 for c in LIMIT}   # labelled objects whose reference speed is over the limit
     for s in seqs:
         ref = os.path.join(work, f"{s}.ref")
         cmd = [a.good_kitti, "--root", a.root, "--seq", s, "--det3d", a.det3d, "--det2d", "rrc",
@@ -114,9 +125,15 @@ def main():
             print(" ".join(cmd), r.stderr, sep="\n")
             return 1
         est, gt = tracked(ref), gt_velocities(a.root, s, a.half_window)
+        for f, objs in gt.items():
+            for o in objs:
+                ref_over[o[0]] += float(np.hypot(o[3], o[4])) > LIMIT[o[0]]
         for f, objs in est.items():
             for c in LIMIT:
-                err[c] += pair(objs, gt.get(f, []), c)
+                trip = pair(objs, gt.get(f, []), c, with_ref=True)
+                err[c] += [t[0] for t in trip]
+                n_over = sum(1 for o in objs if o[0] == c and np.hypot(o[3], o[4]) > LIMIT[c])
+                ghosts[c] += n_over - sum(1 for t in trip if t[1] > LIMIT[c] and t[2] > LIMIT[c])
             for o in objs:
                 sp = float(np.hypot(o[3], o[4]))
                 speeds[o[0]].append(sp)
@@ -124,15 +141,16 @@ def main():
                     over[o[0]][s] = over[o[0]].get(s, 0) + 1
     print(f"eval_velocity: {len(seqs)} sequences, {a.det3d} + rrc, reference: central difference over "
           f"+-{a.half_window} frames of the labelled tracks (sensor frame)\n")
-    print("| class | paired | speed error median (m/s) | p95 | reported | over the limit | largest (m/s) |")
-    print("|---|---:|---:|---:|---:|---|---:|")
+    print("| class | paired | speed error median (m/s) | p95 | reported | over the limit | of them with no labelled "
+          "object over it beside | reference over the limit | largest (m/s) |")
+    print("|---|---:|---:|---:|---:|---|---:|---:|---:|")
     for c in LIMIT:
         e, sp = np.array(err[c]), np.array(speeds[c])
         n_over = sum(over[c].values())
         where = ", ".join(f"{s} {n}" for s, n in sorted(over[c].items()))
         print(f"| {c} | {len(e)} | {np.median(e) if len(e) else float('nan'):.2f} | "
               f"{np.percentile(e, 95) if len(e) else float('nan'):.2f} | {len(sp)} | "
-              f"{n_over} (> {LIMIT[c]:g} m/s){': ' + where if where else ''} | "
+              f"{n_over} (> {LIMIT[c]:g} m/s){': ' + where if where else ''} | {ghosts[c]} | {ref_over[c]} | "
               f"{sp.max() if len(sp) else float('nan'):.1f} |")
     return 0
 
