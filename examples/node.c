@@ -210,9 +210,15 @@ int main(int argc, char **argv)
             const good_object_t *objs = g_fused;
             (void)good_lcm_collector_pop(&g_col, wall_us(), &f, &info, &ready);
             if (!ready) break;
-            /* fuse, then track (tracked boxes replace their detections; a tracker error leaves the fused ones) */
-            (void)good_fuser_track_step(&g_fuser, &g_tracker, &f, NULL, g_fused, GOOD_MAX_OBJECTS, g_tracked,
-                                        sizeof g_tracked / sizeof g_tracked[0], &res, &s, NULL);
+            /* fuse, then track (tracked boxes replace their detections; a tracker error leaves the fused ones);
+             * with poses on GOOD_POSE the tracks live in the fixed frame (a frame without one: sensor frame) */
+            {
+                good_pose3_t T;
+                const good_pose3_t *Tp =
+                    good_lcm_poses_at(good_lcm_io_poses(&g_io), f.t_us, &T) == GOOD_OK ? &T : NULL;
+                (void)good_fuser_track_step(&g_fuser, &g_tracker, &f, Tp, g_fused, GOOD_MAX_OBJECTS, g_tracked,
+                                            sizeof g_tracked / sizeof g_tracked[0], &res, &s, NULL);
+            }
             if (res.fuse_status < 0) {
                 memset(&s, 0, sizeof s);
             }

@@ -403,6 +403,8 @@ static void test_lcm_objects_roundtrip_every_field(void **state)
     o[0].velocity[0] = 1.0f;
     o[0].velocity[1] = -2.0f;
     o[0].velocity[2] = 0.5f;
+    o[0].velocity_var = 0.25f;
+    o[0].velocity_valid = 1;
     o[0].age = 12;
     o[1] = o[0];
     o[1].provenance = GOOD_PROV_KEPT;
@@ -425,6 +427,8 @@ static void test_lcm_objects_roundtrip_every_field(void **state)
     assert_int_equal(back.obj[0].refine_status, 1);
     assert_int_equal(back.obj[0].track_id, 0xfffffff0u);
     assert_memory_equal(back.obj[0].velocity, o[0].velocity, sizeof o[0].velocity);
+    assert_true(back.obj[0].velocity_var == 0.25f);
+    assert_int_equal(back.obj[0].velocity_valid, 1);
     assert_int_equal(back.obj[0].age, 12);
     assert_int_equal(good_lcm_decode_objects(data, len - 1, g_scratch.b, &back), GOOD_ERR_RANGE);
 }
@@ -606,6 +610,53 @@ static void test_lcm_over_capacity_keeps_highest_scores(void **state)
     }
 }
 
+/* The pose channel: decoded poses interpolated at a sweep's time (position linear, orientation normalised
+ * linear), the nearest within the window, missing beyond; the first pose is the fixed frame's origin; bad and
+ * out-of-order poses dropped and counted; a truncated payload dropped. */
+static void test_lcm_pose_channel_interpolated_and_counted(void **state)
+{
+    const double c30 = cos(0.5 * 0.3), s30 = sin(0.5 * 0.3); /* yaw 0.3 rad */
+    const double p0[3] = {1000.0, 2000.0, 5.0}, q0[4] = {1.0, 0.0, 0.0, 0.0};
+    const double p1[3] = {1002.0, 2001.0, 5.0}, q1[4] = {c30, 0.0, 0.0, s30};
+    const double bad_q[4] = {0.9, 0.0, 0.0, 0.0};
+    good_lcm_poses_t *P = good_lcm_io_poses(&g_io);
+    const good_lcm_pose_counters_t *pc = good_lcm_poses_counters(P);
+    good_pose3_t T;
+    size_t len;
+    (void)state;
+    assert_int_equal(good_lcm_poses_at(P, 0, &T), GOOD_ERR_STATE); /* no stream yet: not counted */
+    assert_int_equal(good_lcm_encode_pose(1000000, p0, q0, g_buf, sizeof g_buf, &len), GOOD_OK);
+    assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, g_buf, len, 1), GOOD_OK);
+    assert_int_equal(good_lcm_encode_pose(1100000, p1, q1, g_buf, sizeof g_buf, &len), GOOD_OK);
+    assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, g_buf, len - 3, 2), GOOD_ERR_RANGE); /* truncated */
+    assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, g_buf, len, 2), GOOD_OK);
+    assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, g_buf, len, 3), GOOD_ERR_RANGE); /* repeated */
+    assert_int_equal(good_lcm_encode_pose(1200000, p1, bad_q, g_buf, sizeof g_buf, &len), GOOD_OK);
+    assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, g_buf, len, 4), GOOD_ERR_RANGE); /* not unit */
+    assert_int_equal(pc->n_rx, 5);
+    assert_int_equal(pc->drop_invalid, 2);
+    assert_int_equal(pc->drop_late, 1);
+    /* halfway: position (1, 0.5, 0) from the origin (the first pose), yaw 0.15 */
+    assert_int_equal(good_lcm_poses_at(P, 1050000, &T), GOOD_OK);
+    good_assert_near_d(T.t[0], 1.0, 1e-6);
+    good_assert_near_d(T.t[1], 0.5, 1e-6);
+    good_assert_near_d(T.t[2], 0.0, 1e-6);
+    good_assert_near_d(atan2((double)T.R[3], (double)T.R[0]), 0.15, 1e-6);
+    good_assert_near_d(T.R[8], 1.0, 1e-6);
+    /* exactly on a pose; 15 ms after the last one: nearest; 50 ms after it: missing */
+    assert_int_equal(good_lcm_poses_at(P, 1100000, &T), GOOD_OK);
+    good_assert_near_d(atan2((double)T.R[3], (double)T.R[0]), 0.3, 1e-6);
+    assert_int_equal(good_lcm_poses_at(P, 1115000, &T), GOOD_OK);
+    assert_int_equal(good_lcm_poses_at(P, 1150000, &T), GOOD_ERR_RANGE);
+    assert_int_equal(good_lcm_poses_at(P, 900000, &T), GOOD_ERR_RANGE); /* before the stream, beyond the window */
+    assert_int_equal(pc->n_interpolated, 1);
+    assert_int_equal(pc->n_exact, 1);
+    assert_int_equal(pc->n_nearest, 1);
+    assert_int_equal(pc->n_missing, 2);
+    /* poses are not inputs of a frame: the collector's counters did not move */
+    assert_int_equal(good_lcm_collector_counters(&g_col)->rx_messages, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -623,6 +674,7 @@ int main(void)
         cmocka_unit_test_setup(test_lcm_camera_offset_and_window, setup),
         cmocka_unit_test_setup(test_lcm_memq_end_to_end, setup),
         cmocka_unit_test_setup(test_lcm_file_log_replay, setup),
+        cmocka_unit_test_setup(test_lcm_pose_channel_interpolated_and_counted, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

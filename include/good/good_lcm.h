@@ -16,6 +16,7 @@
  * | GOOD_DET2D        | good_msg.det2d_t   | the 2D boxes of one camera image (<= 64), with the camera id |
  * | GOOD_POINTS       | good_msg.points_t  | one chunk (<= 2048 points) of a LiDAR scan |
  * | GOOD_CALIB        | good_msg.calib_t   | the rig calibration (<= 6 cameras) |
+ * | GOOD_POSE         | good_msg.pose_t    | the LiDAR's pose in a fixed frame (optional, any rate: ego motion for the tracker) |
  * | GOOD_OBJECTS      | good_msg.objects_t | the fused (and tracked) objects of one frame (<= 320) |
  * | GOOD_DIAG         | good_msg.diag_t    | per-frame counters, stage timings, dropped-input reasons |
  *
@@ -83,6 +84,65 @@ GOOD_STATIC_ASSERT(GOOD_LCM_CAM_QUEUE >= 1 && GOOD_LCM_CAM_QUEUE <= 16, lcm_cam_
 #define GOOD_LCM_CH_CALIB "GOOD_CALIB"
 #define GOOD_LCM_CH_OBJECTS "GOOD_OBJECTS"
 #define GOOD_LCM_CH_DIAG "GOOD_DIAG"
+#define GOOD_LCM_CH_POSE "GOOD_POSE"
+
+/* ---- poses (good_lcm_poses_*): the ego motion of the frames, no LCM involved ---- */
+
+/** Poses held (the newest; at 100 Hz, 0.32 s). */
+#ifndef GOOD_LCM_POSE_QUEUE
+#define GOOD_LCM_POSE_QUEUE 32
+#endif
+GOOD_STATIC_ASSERT(GOOD_LCM_POSE_QUEUE >= 2 && GOOD_LCM_POSE_QUEUE <= 1024, lcm_pose_queue);
+
+/** Pose lookup parameters. */
+typedef struct good_lcm_poses_config {
+    int64_t max_gap_us; /**< two poses around a sweep time are interpolated when at most this apart (us), > 0 */
+    int64_t window_us;  /**< else the nearest pose within this of the sweep time is taken (us), >= 0 */
+} good_lcm_poses_config_t;
+
+/** Pose counters (running totals). Every pose message is accepted or in drop_*; every good_lcm_poses_at of a
+ *  stream that has started ends in n_exact, n_interpolated, n_nearest or n_missing. */
+typedef struct good_lcm_pose_counters {
+    uint64_t n_rx;           /**< pose messages pushed */
+    uint64_t drop_invalid;   /**< non-finite, quaternion norm off 1 by 1e-3 or more, negative time (or failed decode) */
+    uint64_t drop_late;      /**< not newer than the newest held */
+    uint64_t n_exact;        /**< frames whose time a pose has exactly */
+    uint64_t n_interpolated; /**< frames between two poses at most max_gap_us apart */
+    uint64_t n_nearest;      /**< frames with only a pose within window_us (no pair around them) */
+    uint64_t n_missing;      /**< frames with no usable pose (late, gap, none near): run in the sensor frame */
+} good_lcm_pose_counters_t;
+
+/** The pose ring (transparent for static placement). */
+typedef struct good_lcm_poses {
+    /* ---- internal: do not access; layout may change ---- */
+    good_lcm_poses_config_t cfg;
+    int64_t t_us[GOOD_LCM_POSE_QUEUE];
+    double pos[GOOD_LCM_POSE_QUEUE][3]; /**< minus origin */
+    double q[GOOD_LCM_POSE_QUEUE][4];
+    uint16_t head, n;
+    bool have_origin;
+    double origin[3];                   /**< the first pose's position: the fixed frame's origin */
+    good_lcm_pose_counters_t cnt;
+} good_lcm_poses_t;
+
+/** @brief Defaults: interpolate over gaps up to 200 ms, nearest within 20 ms. */
+void good_lcm_poses_config_default(good_lcm_poses_config_t *cfg);
+/** @brief Check the config (copied) and start empty. @return GOOD_OK, GOOD_ERR_INVAL */
+good_status_t good_lcm_poses_init(good_lcm_poses_t *p, const good_lcm_poses_config_t *cfg);
+/**
+ * @brief One pose: p_fixed = R(q) p_lidar + pos at t_us (the sweeps' clock). Untrusted: a non-finite value, a
+ *        quaternion whose norm is off 1, a negative time, or a time not after the newest pose is dropped and
+ *        counted (GOOD_ERR_RANGE). The first pose's position becomes the fixed frame's origin.
+ */
+good_status_t good_lcm_poses_push(good_lcm_poses_t *p, int64_t t_us, const double pos[3], const double q_wxyz[4]);
+/**
+ * @brief The pose at a sweep time t_us (fixed frame minus the origin), for good_track_step / good_fuser_track_step.
+ * @return GOOD_OK; GOOD_ERR_RANGE when none is usable (counted in n_missing: run the frame without a pose);
+ *         GOOD_ERR_STATE when no pose was ever pushed (not counted)
+ */
+good_status_t good_lcm_poses_at(good_lcm_poses_t *p, int64_t t_us, good_pose3_t *T_fixed_lidar);
+/** @brief The running counters. */
+const good_lcm_pose_counters_t *good_lcm_poses_counters(const good_lcm_poses_t *p);
 
 /** Why a frame left the collector. */
 typedef enum good_emit_reason {
@@ -235,6 +295,7 @@ const good_lcm_counters_t *good_lcm_collector_counters(const good_lcm_collector_
 /** Channels of the LCM binding (NULL fields take the GOOD_LCM_CH_* defaults). */
 typedef struct good_lcm_io_config {
     const char *ch_det3d, *ch_det2d, *ch_points, *ch_calib, *ch_objects, *ch_diag;
+    const char *ch_pose; /**< GOOD_POSE */
 } good_lcm_io_config_t;
 
 /** The LCM binding: decode scratch, a received calibration, encode buffer. */
@@ -249,6 +310,7 @@ typedef struct good_lcm_io {
     } scratch;                  /**< decode target (the generated message structs) */
     unsigned char tx[GOOD_LCM_TX_BYTES]; /**< encode buffer */
     good_calib_t calib;         /**< the last valid calibration */
+    good_lcm_poses_t poses;     /**< the pose stream (good_lcm_io_poses; default config) */
     uint32_t calib_seq;         /**< incremented by every valid calibration message */
     uint64_t n_decode_fail;     /**< of the collector's drop_invalid: those that failed decode */
     int64_t t_decode_us;        /**< decode + validate time since the last good_lcm_io_take_decode_us (with a clock) */
@@ -269,8 +331,15 @@ good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cf
 good_status_t good_lcm_io_ingest(good_lcm_io_t *io, const char *channel, const void *data, size_t len,
                                  int64_t rx_us);
 
-/** @brief Registers good_lcm_io_ingest as a raw lcm_subscribe handler on the four input channels. */
+/** @brief Registers good_lcm_io_ingest as a raw lcm_subscribe handler on the five input channels. */
 good_status_t good_lcm_io_subscribe(good_lcm_io_t *io, void *lcm);
+
+/** @brief The pose stream received on ch_pose (good_lcm_poses_at for a frame's pose). */
+good_lcm_poses_t *good_lcm_io_poses(good_lcm_io_t *io);
+
+/** @brief pose_t (publishers, tests). */
+good_status_t good_lcm_encode_pose(int64_t t_us, const double pos[3], const double q_wxyz[4], void *buf, size_t cap,
+                                   size_t *len);
 
 /** @brief The last valid calibration and its sequence number (0: none yet). */
 const good_calib_t *good_lcm_io_calib(const good_lcm_io_t *io, uint32_t *seq);

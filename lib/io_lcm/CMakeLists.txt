@@ -6,7 +6,7 @@ file(GLOB GOOD_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/types/*.l
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/lcmgen)
 set(GOOD_LCM_GEN_SOURCES "")
 set(GOOD_LCM_GEN_HEADERS "")
-foreach(t box3d_t box2d_t det3d_t det2d_t points_t camera_t calib_t object_t objects_t diag_t)
+foreach(t box3d_t box2d_t det3d_t det2d_t points_t camera_t calib_t object_t objects_t diag_t pose_t)
   list(APPEND GOOD_LCM_GEN_SOURCES ${_gen}/good_msg_${t}.c)
   list(APPEND GOOD_LCM_GEN_HEADERS ${_gen}/good_msg_${t}.h)
 endforeach()
@@ -29,6 +29,6 @@ if(GOOD_FUZZ)
   target_compile_options(good_lcm_types PRIVATE -fno-sanitize-coverage=trace-cmp)
 endif()
 
-good_stage(lcm SOURCES collector.c io_lcm.c DEPS good_lcm_types PkgConfig::LCM m)
+good_stage(lcm SOURCES collector.c io_lcm.c pose.c DEPS good_lcm_types PkgConfig::LCM m)
 target_link_libraries(good_lcm PUBLIC good_fuser PkgConfig::LCM PRIVATE good_lcm_types)
 add_library(good::io_lcm ALIAS good_lcm) # the earlier name of good::lcm

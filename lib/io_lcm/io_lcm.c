@@ -18,12 +18,14 @@
 #include "good_msg_diag_t.h"
 #include "good_msg_objects_t.h"
 #include "good_msg_points_t.h"
+#include "good_msg_pose_t.h"
 
 typedef union io_msg {
     good_msg_det3d_t det3d;
     good_msg_det2d_t det2d;
     good_msg_points_t points;
     good_msg_calib_t calib;
+    good_msg_pose_t pose;
     /* cppcheck-suppress unusedStructMember ; sizes the decode scratch (docs/STATIC_ANALYSIS.md) */
     good_msg_objects_t objects;
     /* cppcheck-suppress unusedStructMember ; sizes the decode scratch (docs/STATIC_ANALYSIS.md) */
@@ -57,6 +59,7 @@ void good_lcm_io_config_default(good_lcm_io_config_t *cfg)
     cfg->ch_calib = GOOD_LCM_CH_CALIB;
     cfg->ch_objects = GOOD_LCM_CH_OBJECTS;
     cfg->ch_diag = GOOD_LCM_CH_DIAG;
+    cfg->ch_pose = GOOD_LCM_CH_POSE;
 }
 
 good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cfg, good_lcm_collector_t *col)
@@ -72,9 +75,15 @@ good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cf
         if (cfg->ch_calib) d.ch_calib = cfg->ch_calib;
         if (cfg->ch_objects) d.ch_objects = cfg->ch_objects;
         if (cfg->ch_diag) d.ch_diag = cfg->ch_diag;
+        if (cfg->ch_pose) d.ch_pose = cfg->ch_pose;
     }
     io->cfg = d;
     io->col = col;
+    {
+        good_lcm_poses_config_t pc;
+        good_lcm_poses_config_default(&pc);
+        (void)good_lcm_poses_init(&io->poses, &pc);
+    }
     /* the generated code computes its type hashes lazily into statics: do it once here */
     (void)__good_msg_det3d_t_get_hash();
     (void)__good_msg_det2d_t_get_hash();
@@ -82,7 +91,13 @@ good_status_t good_lcm_io_init(good_lcm_io_t *io, const good_lcm_io_config_t *cf
     (void)__good_msg_calib_t_get_hash();
     (void)__good_msg_objects_t_get_hash();
     (void)__good_msg_diag_t_get_hash();
+    (void)__good_msg_pose_t_get_hash();
     return GOOD_OK;
+}
+
+good_lcm_poses_t *good_lcm_io_poses(good_lcm_io_t *io)
+{
+    return io == NULL ? NULL : &io->poses;
 }
 
 static int64_t now(const good_lcm_io_t *io)
@@ -264,6 +279,15 @@ good_status_t good_lcm_io_ingest(good_lcm_io_t *io, const char *channel, const v
                 }
             }
         }
+    } else if (strcmp(channel, io->cfg.ch_pose) == 0) {
+        /* counted in the pose counters, not the collector's (a pose is no input of a frame's accounting) */
+        if (good_msg_pose_t_decode(data, 0, ilen, &m->pose) < 0) {
+            io->poses.cnt.n_rx++;
+            io->poses.cnt.drop_invalid++;
+            st = GOOD_ERR_RANGE;
+        } else {
+            st = good_lcm_poses_push(&io->poses, m->pose.utime, m->pose.position, m->pose.orientation);
+        }
     } else {
         io->col->cnt.rx_messages++;
         io->col->cnt.drop_unknown_channel++;
@@ -280,14 +304,15 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
 
 good_status_t good_lcm_io_subscribe(good_lcm_io_t *io, void *lcm)
 {
-    const char *ch[4];
+    const char *ch[5];
     int i;
     GOOD_ASSERT_OR_RETURN(io != NULL && lcm != NULL, GOOD_ERR_INVAL);
     ch[0] = io->cfg.ch_det3d;
     ch[1] = io->cfg.ch_det2d;
     ch[2] = io->cfg.ch_points;
     ch[3] = io->cfg.ch_calib;
-    for (i = 0; i < 4; i++) {
+    ch[4] = io->cfg.ch_pose;
+    for (i = 0; i < 5; i++) {
         if (lcm_subscribe((lcm_t *)lcm, ch[i], on_message, io) == NULL) {
             return GOOD_ERR_IO;
         }
@@ -582,6 +607,18 @@ good_status_t good_lcm_encode_calib(int64_t t_us, const good_calib_t *calib, voi
     return finish(good_msg_calib_t_encode(buf, 0, icap_of(cap), &w), len);
 }
 #undef PUT
+
+good_status_t good_lcm_encode_pose(int64_t t_us, const double pos[3], const double q_wxyz[4], void *buf, size_t cap,
+                                   size_t *len)
+{
+    good_msg_pose_t w;
+    GOOD_ASSERT_OR_RETURN(pos != NULL && q_wxyz != NULL && buf != NULL && len != NULL, GOOD_ERR_INVAL);
+    memset(&w, 0, sizeof w);
+    w.utime = t_us;
+    memcpy(w.position, pos, sizeof w.position);
+    memcpy(w.orientation, q_wxyz, sizeof w.orientation);
+    return finish(good_msg_pose_t_encode(buf, 0, icap_of(cap), &w), len);
+}
 
 good_status_t good_lcm_decode_objects(const void *data, size_t len, void *scratch, good_lcm_objects_t *out)
 {

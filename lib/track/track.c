@@ -64,11 +64,11 @@ void good_track_config_default(good_track_config_t *cfg)
     cfg->cls[GOOD_CLASS_PEDESTRIAN].min_hits = 1;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].max_age = 4;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].gate_m = 5.0f;
-    /* temporal rungs, leave-one-sequence-out folds (crossval.py --family track-temporal-ped --objective ped, 10 of
-     * 11 folds; docs/stages/track.md): the track's mean score raises a weak frame, the footprint from the track's
-     * mean l, w. In-sample over no tracker: 3D moderate +0.34, BEV moderate +5.47, no cell lower */
+    /* temporal re-scoring: the track's mean score raises a weak frame (crossval.py --family track-temporal-ped
+     * --objective ped; docs/stages/track.md). In-sample over no tracker: every cell up, 3D moderate +0.87. The
+     * folds chose it with the track's mean l, w (10 of 11; BEV moderate +5.47) but that costs 3D hard 1.48 on the
+     * six sequences of kitti_track_eval.py --check: the mean size stays an option (size_avg) */
     cfg->cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
-    cfg->cls[GOOD_CLASS_PEDESTRIAN].size_avg = 2;
     cfg->cls[GOOD_CLASS_CYCLIST].metric = GOOD_TRACK_DIST_3D;
     cfg->cls[GOOD_CLASS_CYCLIST].threshold = -6.0f;
     cfg->cls[GOOD_CLASS_CYCLIST].max_age = 2; /* leave-one-sequence-out folds, all 11 (crossval.py --family track-rules): Cyclist 3D mod +0.95 -> +1.84 over no tracker; 4 before */

@@ -106,6 +106,7 @@ int main(int argc, char **argv)
             o->track_id = (uint32_t)(k % 3 ? 100 + k : 0);
             o->velocity[0] = 1.3f * (float)(k - 5);
             o->velocity[1] = -0.7f * (float)(k - 3);
+            o->velocity_valid = (uint8_t)(o->track_id != 0u); /* estimated: as good_track_step marks it */
         }
         if (good_can_enc_step(&g_enc, t, g_objs, (size_t)n, &g_frame) < 0) return 1;
         t0 = now_us(CLOCK_MONOTONIC);
@@ -126,8 +127,8 @@ int main(int argc, char **argv)
                 printf("REF %u %d %d %u %u %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", g_enc.stats.frames - 1u,
                        k, o->box.class_id, o->provenance, o->track_id, (double)o->box.center[0],
                        (double)o->box.center[1], (double)o->box.center[2],
-                       o->track_id ? (double)o->velocity[0] : (double)NAN,
-                       o->track_id ? (double)o->velocity[1] : (double)NAN, (double)o->box.size_m[0],
+                       o->velocity_valid ? (double)o->velocity[0] : (double)NAN,
+                       o->velocity_valid ? (double)o->velocity[1] : (double)NAN, (double)o->box.size_m[0],
                        (double)o->box.size_m[1], (double)o->box.size_m[2], (double)o->box.yaw, (double)o->box.score);
             }
         }

@@ -149,9 +149,15 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_lcm_collector
     if (r->check) {
         good_heap_guard_begin();
     }
-    /* fuse, then the tracker (tracked boxes replace their detections) */
-    (void)good_fuser_track_step(&r->fuser, r->opt.track ? &r->tracker : NULL, f, NULL, fused, GOOD_MAX_OBJECTS,
+    /* fuse, then the tracker (tracked boxes replace their detections); with a pose stream (GOOD_POSE) the
+     * tracker runs in its fixed frame, a frame without a usable pose in the sensor frame (counted) */
+    {
+        good_pose3_t T;
+        const good_pose3_t *Tp =
+            good_lcm_poses_at(good_lcm_io_poses(&r->io), f->t_us, &T) == GOOD_OK ? &T : NULL;
+    (void)good_fuser_track_step(&r->fuser, r->opt.track ? &r->tracker : NULL, f, Tp, fused, GOOD_MAX_OBJECTS,
                                 tracked, sizeof tracked / sizeof tracked[0], &res, &s, &tst);
+    }
     st = res.fuse_status;
     objs = res.objs;
     n = res.n_objs;
@@ -454,6 +460,16 @@ int main(int argc, char **argv)
         }
     }
     if (!quiet) {
+        const good_lcm_pose_counters_t *pc = good_lcm_poses_counters(good_lcm_io_poses(&r->io));
+        if (pc->n_rx > 0u) {
+            fprintf(stderr,
+                    "  poses: %llu received, invalid %llu, late %llu; frames: exact %llu, interpolated %llu, nearest "
+                    "%llu, without a pose %llu (tracked in the sensor frame)\n",
+                    (unsigned long long)pc->n_rx, (unsigned long long)pc->drop_invalid,
+                    (unsigned long long)pc->drop_late, (unsigned long long)pc->n_exact,
+                    (unsigned long long)pc->n_interpolated, (unsigned long long)pc->n_nearest,
+                    (unsigned long long)pc->n_missing);
+        }
         can_out_print_stats(&r->can, stderr);
         lcm_fault_print(&r->fault, stderr);
     }
