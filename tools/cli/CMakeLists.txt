@@ -18,3 +18,6 @@ if(GOOD_WITH_LCM AND TARGET good_lcm)
   good_cli(good-replay good::good good::lcm good_fuse_cli good_can_out good_lcm_fault good_heap_guard)
   good_cli(lcm2kitti good::good good::lcm good_kitti_io)           # LCM log -> KITTI results
 endif()
+if(TARGET good_nusc_io)
+  good_cli(good-nusc good_nusc_io m)   # the fusion over a nuScenes pack (the library at nuScenes capacities)
+endif()

@@ -39,6 +39,7 @@ void fuse_cli_init(fuse_cli_t *o, int argc, char **argv)
     memset(o, 0, sizeof *o);
     good_fuser_config_default(&o->cfg);
     o->track = true;
+    o->class_id = kitti_class_id;
     good_track_config_default(&o->track_cfg);
     for (i = 1; i + 1 < argc; i++) {
         if (strcmp(argv[i], "--det3d") == 0 && strcmp(argv[i + 1], "pointgnn") == 0) {
@@ -66,7 +67,7 @@ void fuse_cli_init(fuse_cli_t *o, int argc, char **argv)
     }
 }
 
-static int parse_class_thr(const char *s, float *thr)
+static int parse_class_thr(const fuse_cli_t *o, const char *s, float *thr)
 {
     char name[32];
     const char *eq = strchr(s, '=');
@@ -76,8 +77,8 @@ static int parse_class_thr(const char *s, float *thr)
     }
     memcpy(name, s, (size_t)(eq - s));
     name[eq - s] = '\0';
-    c = kitti_class_id(name);
-    if (c < 0) {
+    c = o->class_id(name);
+    if (c < 0 || c >= GOOD_MAX_CLASSES) {
         return -1;
     }
     thr[c] = strtof(eq + 1, NULL);
@@ -164,7 +165,7 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
         if (dot == NULL || eq == NULL || eq < dot || (size_t)(dot - v) >= sizeof name) goto bad;
         memcpy(name, v, (size_t)(dot - v));
         name[dot - v] = '\0';
-        if ((c = kitti_class_id(name)) < 0) goto bad;
+        if ((c = o->class_id(name)) < 0 || c >= GOOD_MAX_CLASSES) goto bad;
         k = &o->track_cfg.cls[c];
 #define FIELD(f) (strncmp(dot + 1, f "=", strlen(f) + 1) == 0)
         if (FIELD("min_hits")) k->min_hits = (uint8_t)atoi(eq + 1);
@@ -229,7 +230,7 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
         else goto bad;
     }
     else if (ARG("--kod-thr")) {
-        if (parse_class_thr(v, cfg->kod_threshold) != 0) goto bad;
+        if (parse_class_thr(o, v, cfg->kod_threshold) != 0) goto bad;
     }
     else return 0;
 #undef ARG

@@ -18,6 +18,7 @@ typedef struct fuse_cli {
     const char *stats_path;  /* --stats FILE */
     const char *objects_path; /* --objects FILE */
     int quiet;               /* --quiet */
+    int (*class_id)(const char *name); /* class names of --kod-thr / --track-class (default kitti_class_id) */
 } fuse_cli_t;
 
 /* Library defaults, then the per-detector defaults that `--det3d NAME` implies
