@@ -312,3 +312,7 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT GOOD_SANITIZE)
                        SKIP_RETURN_CODE 77)
 endif()
 # ---- end build and package (issue 18)
+# nuScenes adapters (good-nusc): frames round trip, corner projection, class map, JSON reader
+if(TARGET good_nusc_io)
+  good_add_test(test_nusc_io SOURCES test_nusc_io.c LIBS good_nusc_io LABELS unit)
+endif()

@@ -26,6 +26,8 @@ import sys
 import numpy as np
 
 DIST_THS = (0.5, 1.0, 2.0, 4.0)
+CLASSES = ('car', 'truck', 'bus', 'trailer', 'construction_vehicle', 'pedestrian', 'motorcycle', 'bicycle',
+           'traffic_cone', 'barrier')
 TP_NAMES = ('trans_err', 'scale_err', 'orient_err', 'vel_err', 'attr_err')
 
 

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""The GOOD ladder on a nuScenes pack (the paper's Tables III / IV in the nuScenes metrics): good-nusc
+per rung, scored by nusc_eval.py (the devkit's functions), one line per rung with NDS (AAE:=1), mAP,
+mATE, mASE, mAOE, mAVE and the per-class AP, and the change against the baseline.
+
+The camera evidence is Fast-BEV's 3D boxes projected into the six cameras (a camera detector's output,
+not independent 2D detections). The pack has no LiDAR points: add runs only in its camera-only mode.
+
+    nusc_ladder.py --good-nusc EXE --pack DIR [--det3d centerpoint,megvii,pointpillars] [--rungs 'NAME;NAME...']
+                   [--out-dir DIR] [--json OUT.json] [--markdown]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import nusc_eval  # noqa: E402
+
+# name -> good-nusc switches (good-nusc's defaults: match mutual, refine with the KITTI gates, KoD off,
+# add on (adds nothing without points), tracker on in the global frame)
+RUNGS = {
+    'baseline': ['--baseline'],
+    'match+score': ['--no-refine', '--no-kod', '--no-add', '--no-track'],
+    'kod': ['--no-refine', '--kod', '--no-add', '--no-track'],
+    'refine': ['--no-kod', '--no-add', '--no-track'],
+    'add-camera-only': ['--no-kod', '--add-camera-only', '--no-track'],
+    'fused (default, +3D MOT)': [],
+    'fused, one-sided': ['--matching', 'one-sided'],
+    'fused, track sensor frame': ['--track-frame', 'sensor'],
+    'fused, no track': ['--no-track'],
+    'fused, refine-paper': ['--refine-paper'],
+    'fused +kod': ['--kod'],
+    'fused, tentative 1': ['--track-tentative-scale', '1'],
+    'kod 0.3': ['--no-refine', '--kod'] + sum((['--kod-thr', f'{c}=0.3'] for c in nusc_eval.CLASSES), []) +
+               ['--no-add', '--no-track'],
+}
+DEFAULT_RUNGS = ['baseline', 'match+score', 'kod', 'refine', 'add-camera-only', 'fused, no track',
+                 'fused (default, +3D MOT)', 'fused, one-sided', 'fused, track sensor frame']
+PRESENT = ['car', 'truck', 'pedestrian', 'motorcycle', 'bicycle', 'traffic_cone']
+
+
+def run(exe, pack, det, args, out):
+    stats = out + '.stats'
+    cmd = [exe, '--pack', pack, '--det3d', det, '--cam-det', 'fastbev', '--out', out, '--stats', stats] + args
+    t0 = time.time()
+    subprocess.run(cmd, check=True)
+    dt = time.time() - t0
+    st = {}
+    for line in open(stats):
+        p = line.split()
+        if len(p) == 2:
+            try:
+                st[p[0]] = float(p[1])
+            except ValueError:
+                pass
+    return st, dt, ' '.join(cmd[1:])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--good-nusc', required=True)
+    ap.add_argument('--pack', required=True)
+    ap.add_argument('--det3d', default='centerpoint,megvii,pointpillars')
+    ap.add_argument('--rungs', default=';'.join(DEFAULT_RUNGS))
+    ap.add_argument('--extra', default='', help='switches added to every rung but the baseline')
+    ap.add_argument('--out-dir')
+    ap.add_argument('--json')
+    a = ap.parse_args()
+    pack_data = nusc_eval.load_pack(a.pack)
+    out_dir = a.out_dir or tempfile.mkdtemp(prefix='nusc_ladder_')
+    os.makedirs(out_dir, exist_ok=True)
+    res = {}
+    for det in a.det3d.split(','):
+        base = None
+        res[det] = {}
+        print(f'== {det} (camera evidence: Fast-BEV 3D boxes projected into the six cameras)')
+        for name in a.rungs.split(';'):
+            args = RUNGS[name] + (a.extra.split() if a.extra and name != 'baseline' else [])
+            out = os.path.join(out_dir, f"{det}_{name.replace(' ', '_').replace(',', '').replace('(', '').replace(')', '')}.json")
+            st, dt, cmd = run(a.good_nusc, a.pack, det, args, out)
+            m = nusc_eval.evaluate_file(pack_data, out)
+            te = m['tp_errors']
+            row = {'NDS': m['NDS_aae1'], 'mAP': m['mean_ap'], 'mATE': te['trans_err'], 'mASE': te['scale_err'],
+                   'mAOE': te['orient_err'], 'mAVE': te['vel_err'],
+                   'AP': {c: m['mean_dist_aps'][c] for c in m['class_names']},
+                   'stats': st, 'cmd': cmd, 'us_per_sample': st.get('us_per_sample_fuse_track')}
+            res[det][name] = row
+            if base is None:
+                base = row
+            cls = ' '.join(f"{c[:5]} {100 * row['AP'][c]:5.1f}({100 * (row['AP'][c] - base['AP'][c]):+5.1f})"
+                           for c in PRESENT)
+            print(f"{name:28s} NDS {row['NDS']:.4f} ({100 * (row['NDS'] - base['NDS']) / base['NDS']:+5.1f} %) "
+                  f"mAP {row['mAP']:.4f} ({100 * (row['mAP'] - base['mAP']) / base['mAP']:+5.1f} %) "
+                  f"mATE {row['mATE']:.3f} mASE {row['mASE']:.3f} mAOE {row['mAOE']:.3f} mAVE {row['mAVE']:.3f} | {cls}"
+                  f" | m {st.get('matched', 0):.0f} del {st.get('deleted', 0):.0f} add {st.get('added', 0):.0f}"
+                  f" {st.get('us_per_sample_fuse_track', 0):.0f} us", flush=True)
+    if a.json:
+        with open(a.json, 'w') as f:
+            json.dump(nusc_eval.nan_to_none(res), f, indent=1)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
