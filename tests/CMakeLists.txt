@@ -149,6 +149,13 @@ if(NOT CMAKE_CROSSCOMPILING)
            COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
                    $<TARGET_FILE:good-memreport> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md)
   set_tests_properties(memory_doc PROPERTIES LABELS unit)
+  if(TARGET good-memreport-nusc)
+    # the same at good-nusc's capacities (tools/common/nusc_config.h): MEMORY.md's memreport-nusc block
+    add_test(NAME memory_doc_nusc
+             COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_memory_doc.py
+                     $<TARGET_FILE:good-memreport-nusc> ${PROJECT_SOURCE_DIR}/docs/MEMORY.md --block nusc)
+    set_tests_properties(memory_doc_nusc PROPERTIES LABELS unit)
+  endif()
   if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
     # worst-case stack of every public entry point; fails on recursion or
     # an unbounded frame, or above the budget
@@ -315,4 +322,11 @@ endif()
 # nuScenes adapters (good-nusc): frames round trip, corner projection, class map, JSON reader
 if(TARGET good_nusc_io)
   good_add_test(test_nusc_io SOURCES test_nusc_io.c LIBS good_nusc_io LABELS unit)
+endif()
+if(TARGET good-nusc AND GOOD_PYTHON)
+  # good-nusc on the nuScenes pack and the keyframe: frames, accounting, the submission, the devkit's
+  # figures, bad input (docs/NUSCENES.md)
+  add_test(NAME nusc_harness
+           COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_nusc.py $<TARGET_FILE:good-nusc> ${GOOD_SHARED_DATA})
+  set_tests_properties(nusc_harness PROPERTIES SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 120)
 endif()

@@ -74,8 +74,8 @@ static void test_nusc_io_round_trip_global_lidar_global(void **state)
         for (i = 0; i < 3; i++) good_assert_near_d(wlh[i], b.wlh[i], 1e-6);
         d = nusc_quat_yaw(q) - yaw;
         d = atan2(sin(d), cos(d));
-        /* the yaw survives the 2.6 deg tilted LiDAR to second order in the tilt (< 2e-3 rad) */
-        assert_true(fabs(d) < 2e-3);
+        /* the global heading survives the 2.6 deg tilted LiDAR (float yaw in the LiDAR frame) */
+        assert_true(fabs(d) < 1e-6);
         good_assert_near_d(q[1], 0.0, 0.0);
         good_assert_near_d(q[2], 0.0, 0.0);
     }

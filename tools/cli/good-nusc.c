@@ -89,7 +89,7 @@ typedef struct totals {
     good_track_stats_t t;        /* sums of the tracker's counters */
     unsigned long cam_in, cam_low_score, cam_unseen, cam_seen_2plus, cam_2d_capacity;
     unsigned long cam_made[NUSC_N_CAMERAS], cam_behind[NUSC_N_CAMERAS], cam_outside[NUSC_N_CAMERAS];
-    unsigned long det3d_in, det3d_cands_2plus, out_written, out_over_limit, out_added, out_coast;
+    unsigned long det3d_in, det3d_max, track_max_alive, fused_max, det3d_cands_2plus, out_written, out_over_limit, out_added, out_coast;
     double us_total, us_max, us_harness;
 } totals_t;
 
@@ -149,7 +149,8 @@ static void print_stats(FILE *sf, const totals_t *T, size_t n_samples, const cha
     int c;
     fprintf(sf, "samples %zu det3d %s cam_det %s track %s\n", n_samples, det3d, camdet,
             track ? (track_global ? "global" : "sensor") : "off");
-    fprintf(sf, "det3d_in %lu\ndet3d_candidate_in_2plus_cameras %lu\n", T->det3d_in, T->det3d_cands_2plus);
+    fprintf(sf, "det3d_in %lu\ndet3d_max_per_sample %lu\ndet3d_candidate_in_2plus_cameras %lu\n", T->det3d_in,
+            T->det3d_max, T->det3d_cands_2plus);
     fprintf(sf, "cam_in %lu\ncam_below_min_score %lu\ncam_seen_by_no_camera %lu\ncam_seen_by_2plus_cameras %lu\n",
             T->cam_in, T->cam_low_score, T->cam_unseen, T->cam_seen_2plus);
     for (c = 0; c < NUSC_N_CAMERAS; c++) {
@@ -178,7 +179,9 @@ static void print_stats(FILE *sf, const totals_t *T, size_t n_samples, const cha
                 T->t.n_in, T->t.drop_invalid, T->t.drop_class, T->t.drop_capacity, T->t.drop_output, T->t.n_matched,
                 T->t.n_births, T->t.n_birth_refused, T->t.n_evicted, T->t.n_deaths, T->t.n_resets,
                 T->t.n_out_confirmed, T->t.n_out_tentative, T->t.n_out_untracked, T->t.n_out_coast);
+        fprintf(sf, "track_max_alive %lu\n", T->track_max_alive);
     }
+    fprintf(sf, "fused_max_per_sample %lu\n", T->fused_max);
     fprintf(sf, "out_written %lu\nout_over_500 %lu\nout_added %lu\nout_coast %lu\n", T->out_written, T->out_over_limit,
             T->out_added, T->out_coast);
     fprintf(sf, "us_per_sample_fuse_track %.1f\nus_max_fuse_track %.1f\nus_per_sample_harness %.1f\n",
@@ -272,12 +275,13 @@ int main(int argc, char **argv)
         usage();
         return 2;
     }
-    if (det_path(pack, det3d, known_det3d, 3, "--det3d", p3, sizeof p3) != 0 ||
-        det_path(pack, camdet, known_camdet, 1, "--cam-det", pc, sizeof pc) != 0) {
-        return 2;
-    }
     (void)snprintf(path, sizeof path, "%s/samples.json", pack);
     if (nusc_load_samples(path, &smp, &n_smp) != 0) return 1;
+    if (det_path(pack, det3d, known_det3d, 3, "--det3d", p3, sizeof p3) != 0 ||
+        det_path(pack, camdet, known_camdet, 1, "--cam-det", pc, sizeof pc) != 0) {
+        free(smp);
+        return 2;
+    }
     if (nusc_load_dets(p3, smp, n_smp, &D3) != 0 || nusc_load_dets(pc, smp, n_smp, &DC) != 0) goto done;
     if (opt.track && (st = good_track_init(&tracker, &opt.track_cfg)) < 0) {
         fprintf(stderr, "good-nusc: good_track_init: %s\n", good_status_str(st));
@@ -358,6 +362,7 @@ int main(int argc, char **argv)
             T.det3d_cands_2plus += seen >= 2;
         }
         T.det3d_in += n3;
+        if (n3 > T.det3d_max) T.det3d_max = n3;
         /* the camera detector's boxes, projected into each camera */
         for (k = 0; k < nc; k++) {
             const nusc_box_t *b = &DC.b[DC.off[si] + k];
@@ -433,6 +438,8 @@ int main(int argc, char **argv)
         if ((double)(t1 - t0) > T.us_max) T.us_max = (double)(t1 - t0);
         add_fuser(&T.f, &fs);
         if (res.tracked) add_track(&T.t, &ts);
+        if (res.tracked && ts.n_tracks > T.track_max_alive) T.track_max_alive = ts.n_tracks;
+        if (res.n_fused > T.fused_max) T.fused_max = res.n_fused;
         /* the submission: the highest scores first, at most 500 */
         n_out = res.n_objs;
         for (k = 0; k < n_out; k++) order[k] = &res.objs[k];

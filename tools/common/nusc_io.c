@@ -105,11 +105,16 @@ static double wrap_pi(double a)
 
 void nusc_box_to_frame(const nusc_box_t *b, const double T[16], good_box3d_t *out)
 {
-    double R[9], d[3], c[3];
+    /* The yaw psi about the frame's z whose heading, taken back to global (nusc_box_from_frame: the xy
+     * direction of R (cos psi, sin psi, 0)), is the box's global heading Y: c a + s b = 0 with
+     * a = r0 x u, b = r1 x u (r0, r1 the first two columns of R, u = (cos Y, sin Y), 2D cross products);
+     * of the two roots, the one pointing along u. The round trip is exact whatever the frame's tilt. */
+    const double Y = nusc_quat_yaw(b->q), cY = cos(Y), sY = sin(Y);
+    const double a = T[0] * sY - T[1] * cY, bb = T[4] * sY - T[5] * cY; /* R = T's rotation, transposed */
+    double psi = atan2(-a, bb), c[3];
     int i;
-    quat_to_R(b->q, R);
-    for (i = 0; i < 3; i++) { /* the box's length (x) axis, global, onto the frame's axes */
-        d[i] = T[4 * i] * R[0] + T[4 * i + 1] * R[3] + T[4 * i + 2] * R[6];
+    if ((T[0] * cos(psi) + T[4] * sin(psi)) * cY + (T[1] * cos(psi) + T[5] * sin(psi)) * sY < 0.0) {
+        psi += NUSC_PI;
     }
     nusc_mat4_apply(T, b->t, c);
     memset(out, 0, sizeof *out);
@@ -117,7 +122,7 @@ void nusc_box_to_frame(const nusc_box_t *b, const double T[16], good_box3d_t *ou
     out->size_m[0] = (float)b->wlh[1];
     out->size_m[1] = (float)b->wlh[0];
     out->size_m[2] = (float)b->wlh[2];
-    out->yaw = (float)wrap_pi(atan2(d[1], d[0]));
+    out->yaw = (float)wrap_pi(psi);
     if (out->yaw >= (float)NUSC_PI) out->yaw = -(float)NUSC_PI; /* [-pi, pi) after the float rounding */
     out->score = (float)b->score;
     out->class_id = (int16_t)b->cls;

@@ -82,8 +82,10 @@ void nusc_T_lidar_global(const nusc_sample_t *s, double T[16]);
 void nusc_T_global_lidar(const nusc_sample_t *s, double T[16]);
 /* Heading of a quaternion's x axis in the xy plane of its frame (the devkit's quaternion_yaw). */
 double nusc_quat_yaw(const double q[4]);
-/* A submission box into a frame T_frame_global: centre moved, size reordered to (l, w, h), yaw the heading
- * of the box's length axis projected on the frame's xy plane; score and class kept. */
+/* A submission box into a frame T_frame_global: centre moved, size reordered to (l, w, h), yaw about the
+ * frame's z chosen so that nusc_box_from_frame gives back the box's global heading (the devkit's
+ * quaternion_yaw) exactly, whatever the tilt of the frame (LIDAR_TOP is tilted ~2.6 deg, the ego pitches);
+ * score and class kept. */
 void nusc_box_to_frame(const nusc_box_t *b, const double T_frame_global[16], good_box3d_t *out);
 /* Back: a box of the frame T_global_frame into the global frame, yaw-only rotation about global z. */
 void nusc_box_from_frame(const good_box3d_t *b, const double T_global_frame[16], double t[3], double wlh[3],

@@ -36,6 +36,12 @@ RUNGS = {
     'fused, refine-paper': ['--refine-paper'],
     'fused +kod': ['--kod'],
     'fused, tentative 1': ['--track-tentative-scale', '1'],
+    'fused, bicycle track gate 2 m': ['--track-class', 'bicycle.threshold=-2'],
+    'fused, score lidar': ['--score-fuse', 'lidar'],
+    'fused, score noisy-or': ['--score-fuse', 'noisy-or'],
+    'fused, score mean': ['--score-fuse', 'mean'],
+    'fused, boost 0.5': ['--score-boost', '0.5'],
+    'fused, max-refine 512': ['--max-refine', '512'],
     'kod 0.3': ['--no-refine', '--kod'] + sum((['--kod-thr', f'{c}=0.3'] for c in nusc_eval.CLASSES), []) +
                ['--no-add', '--no-track'],
 }

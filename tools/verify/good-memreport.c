@@ -3,7 +3,8 @@
  * good-memreport: prints the capacity macros and the bytes of every public
  * value and state type as the Markdown table that docs/MEMORY.md embeds
  * (between its memreport markers). tests/check_memory_doc.py fails when the
- * two differ, so the document cannot drift from the code.
+ * two differ, so the document cannot drift from the code. Built again against good_nusc_lib as
+ * good-memreport-nusc (the nuScenes capacities, the second block, test memory_doc_nusc).
  */
 #include <stdio.h>
 
@@ -17,7 +18,11 @@
 
 int main(void)
 {
+#ifdef GOOD_USER_CONFIG
+    printf("| capacity macro | value (`GOOD_USER_CONFIG=%s`) |\n|---|---|\n", GOOD_STRINGIFY(GOOD_USER_CONFIG));
+#else
     printf("| capacity macro | default |\n|---|---|\n");
+#endif
     ROW_CAP(GOOD_MAX_CAMERAS);
     ROW_CAP(GOOD_MAX_BOXES_3D);
     ROW_CAP(GOOD_MAX_BOXES_2D);
