@@ -39,6 +39,9 @@ GOOD_STATIC_ASSERT(GOOD_MAX_CAMERAS >= NUSC_N_CAMERAS, nusc_cameras);
 
 #define NUSC_MAX_BOXES_PER_SAMPLE 500 /* the devkit's max_boxes_per_sample */
 #define NEAR_M 0.1                    /* near plane of the 2D boxes made from the camera detector (m) */
+/* 2D boxes handed to the fuser per camera: a submission holds at most 500 boxes per sample, so every box of
+ * a valid camera-detector file fits; the fuser keeps its GOOD_MAX_BOXES_2D highest (drop_2d_capacity) */
+#define CAM_INPUT_CAP 512
 
 static const char *const known_det3d[] = {"centerpoint", "megvii", "pointpillars"};
 static const char *const known_camdet[] = {"fastbev"};
@@ -95,13 +98,40 @@ typedef struct totals {
 
 static void add_fuser(good_fuser_stats_t *a, const good_fuser_stats_t *s)
 {
-    /* every counter is a uint32_t up to n_out, then refine_evals (the timings are summed separately) */
-    uint32_t *pa = &a->n_in_3d;
-    const uint32_t *ps = &s->n_in_3d;
-    const size_t n = (size_t)(&a->refine_evals - &a->n_in_3d) + 1u;
-    size_t i;
-    for (i = 0; i < n; i++) pa[i] += ps[i];
-    a->t_total_us += s->t_total_us;
+#define ADD(f) a->f += s->f
+    ADD(n_in_3d);
+    ADD(n_in_2d);
+    ADD(drop_3d_invalid);
+    ADD(drop_3d_class);
+    ADD(drop_3d_capacity);
+    ADD(drop_3d_output);
+    ADD(drop_2d_invalid);
+    ADD(drop_2d_class);
+    ADD(drop_2d_capacity);
+    ADD(drop_2d_camera);
+    ADD(drop_2d_outside);
+    ADD(n_matched);
+    ADD(n_matched_2d);
+    ADD(n_unmatched_2d);
+    ADD(n_refined);
+    ADD(n_matched_unrefined);
+    ADD(n_refine_skipped);
+    ADD(n_refine_gated);
+    ADD(n_kept);
+    ADD(n_deleted);
+    ADD(n_added);
+    ADD(add_off);
+    ADD(add_ineligible);
+    ADD(add_explained);
+    ADD(add_horizon);
+    ADD(add_no_points);
+    ADD(add_duplicate);
+    ADD(add_capacity);
+    ADD(n_cameras_missing);
+    ADD(n_out);
+    ADD(refine_evals);
+    ADD(t_total_us);
+#undef ADD
 }
 
 static void add_track(good_track_stats_t *a, const good_track_stats_t *s)
@@ -197,8 +227,10 @@ int main(int argc, char **argv)
     static good_track_state_t tracker; /* the tracker's state: static storage */
     static good_object_t fused[GOOD_MAX_OBJECTS];
     static good_object_t tracked[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
-    static good_box3d_t b3[GOOD_MAX_BOXES_3D];
-    static good_box2d_t b2[NUSC_N_CAMERAS][GOOD_MAX_BOXES_2D];
+    static good_box2d_t b2[NUSC_N_CAMERAS][CAM_INPUT_CAP];
+    good_box3d_t *b3 = NULL; /* this sample's 3D boxes in the LiDAR frame (the fuser keeps its
+                                GOOD_MAX_BOXES_3D highest, drop_3d_capacity) */
+    size_t b3_cap = 0;
     static const good_object_t *order[GOOD_TRACK_MAX_DETS + GOOD_MAX_TRACKS];
     static totals_t T;
     int track_global = 1, velocity_det3d = 0, i, rc = 1;
@@ -344,10 +376,14 @@ int main(int argc, char **argv)
             goto done;
         }
         /* 3D boxes into the LiDAR frame */
-        if (n3 > GOOD_MAX_BOXES_3D) {
-            fprintf(stderr, "good-nusc: sample %s: %zu 3D boxes, over GOOD_MAX_BOXES_3D %d (nusc_config.h)\n",
-                    s->token, n3, GOOD_MAX_BOXES_3D);
-            goto done;
+        if (n3 > b3_cap) {
+            good_box3d_t *nb = realloc(b3, n3 * sizeof *nb);
+            if (nb == NULL) {
+                fprintf(stderr, "good-nusc: out of memory\n");
+                goto done;
+            }
+            b3 = nb;
+            b3_cap = n3;
         }
         for (k = 0; k < n3; k++) {
             int seen = 0;
@@ -385,7 +421,7 @@ int main(int argc, char **argv)
                 }
                 seen++;
                 T.cam_made[c]++;
-                if (n2[c] < GOOD_MAX_BOXES_2D) {
+                if (n2[c] < CAM_INPUT_CAP) {
                     good_box2d_t *o = &b2[c][n2[c]++];
                     o->u_min = (float)uv[0];
                     o->v_min = (float)uv[1];
@@ -394,15 +430,16 @@ int main(int argc, char **argv)
                     o->score = (float)b->score;
                     o->class_id = (int16_t)b->cls;
                 } else {
-                    T.cam_2d_capacity++; /* the fuser would keep the highest scores; here the input array is full */
+                    T.cam_2d_capacity++; /* over 500 boxes in one camera: refused below */
                 }
             }
             T.cam_unseen += seen == 0;
             T.cam_seen_2plus += seen >= 2;
         }
         if (T.cam_2d_capacity > 0) {
-            fprintf(stderr, "good-nusc: sample %s: more than %d camera boxes in one camera (GOOD_MAX_BOXES_2D)\n",
-                    s->token, GOOD_MAX_BOXES_2D);
+            fprintf(stderr, "good-nusc: sample %s: more than %d camera boxes in one camera (not a submission file: "
+                            "at most 500 boxes per sample)\n",
+                    s->token, CAM_INPUT_CAP);
             goto done;
         }
         memset(&fr, 0, sizeof fr);
@@ -490,6 +527,7 @@ int main(int argc, char **argv)
 done:
     if (out != NULL) fclose(out);
     free(ws);
+    free(b3);
     free(smp);
     nusc_dets_free(&D3);
     nusc_dets_free(&DC);

@@ -20,7 +20,7 @@ endif()
 good_target_warnings(good-soak)
 if(TARGET good_nusc_lib)
   # the same report at good-nusc's capacities (tools/common/nusc_config.h): docs/MEMORY.md's second block
-  add_executable(good-memreport-nusc good-memreport.c)
+  add_executable(good-memreport-nusc good-memreport-nusc.c)
   target_link_libraries(good-memreport-nusc PRIVATE good_nusc_lib)
   good_target_warnings(good-memreport-nusc)
 endif()

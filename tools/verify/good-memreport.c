@@ -3,8 +3,8 @@
  * good-memreport: prints the capacity macros and the bytes of every public
  * value and state type as the Markdown table that docs/MEMORY.md embeds
  * (between its memreport markers). tests/check_memory_doc.py fails when the
- * two differ, so the document cannot drift from the code. Built again against good_nusc_lib as
- * good-memreport-nusc (the nuScenes capacities, the second block, test memory_doc_nusc).
+ * two differ, so the document cannot drift from the code. good-memreport-nusc.c builds it again against
+ * good_nusc_lib (the nuScenes capacities, the second block, test memory_doc_nusc).
  */
 #include <stdio.h>
 
