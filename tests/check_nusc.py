@@ -14,7 +14,8 @@
   second 2D box unmatched, the output equals the input.
 
     check_nusc.py GOOD_NUSC DATA_DIR
-Exit 77 (skipped) when DATA_DIR/nuscenes_minival is absent, unless GOOD_NO_SKIP is set (.ci/run): then it fails.
+Exit 77 (skipped) when DATA_DIR/nuscenes_minival is absent, unless GOOD_NO_SKIP is set (.ci/run) or CI=true:
+then it fails.
 """
 import json
 import math
@@ -228,6 +229,8 @@ def keyframe(exe, data, tmp):
 def main():
     exe, data = sys.argv[1], sys.argv[2]
     pack = os.path.join(data, 'nuscenes_minival')
+    if os.environ.get('CI') == 'true':  # CI must have the data: fail rather than skip (as GOOD_NO_SKIP)
+        os.environ['GOOD_NO_SKIP'] = '1'
     rc = shared_data.missing(os.path.join(pack, 'samples.json'))
     if rc is not None:
         return rc

@@ -11,9 +11,10 @@ for every class ("NDS (AAE:=1)" of the pack README): NDS = (5 mAP + sum over ATE
 (1 - min(1, mTPE))) / 10. The devkit's official nd_score (with the submitted attributes, '' here) is given
 too. Classes without GT in the pack get AP 0 and TP errors 1, as in the devkit (4 of 10 in the dev pack).
 
-A project-own centre-distance mAP (numpy, no devkit code: greedy by score, BEV centre distance, 101-point
-precision-recall, precision and recall below 0.1 clipped) is computed on the same filtered boxes as a
-cross-check of the devkit figure (--crosscheck).
+The project's own centre-distance mAP (kitti_eval.center_distance_ap, the KITTI evaluator's nuScenes-style AP:
+no devkit code; greedy by score, BEV centre distance, 101-point precision-recall, precision and recall below
+0.1 clipped) is computed on the same boxes, filtered by this file's own code, as a cross-check of the devkit
+figure (--crosscheck).
 
     nusc_eval.py PACK RESULTS.json [RESULTS.json ...] [--per-class] [--json OUT] [--crosscheck]
     nusc_eval.py PACK --compare BASE.json FUSED.json [--per-class]   (Table I row: relative change)
@@ -24,6 +25,9 @@ import os
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import kitti_eval  # noqa: E402  (the project's own centre-distance AP)
 
 DIST_THS = (0.5, 1.0, 2.0, 4.0)
 CLASSES = ('car', 'truck', 'bus', 'trailer', 'construction_vehicle', 'pedestrian', 'motorcycle', 'bicycle',
@@ -91,43 +95,24 @@ def filtered_boxes(samples, gt, racks, results, class_range):
     return out
 
 
-def own_map(fb, classes, min_recall=0.1, min_precision=0.1):
-    """Project-own centre-distance AP per class and threshold (independent of the devkit's code)."""
+def own_map(fb, classes):
+    """The project's own centre-distance AP per class and threshold: kitti_eval.center_distance_ap (the
+    evaluator's nuScenes-style AP, no devkit code; checked against the devkit on KITTI), on the boxes
+    filtered by filtered_boxes (own code). Keys are the sample tokens, coordinates the global xy."""
     aps = {}
     for c in classes:
-        gts = {t: [b for b in g if b['detection_name'] == c] for t, (g, _) in fb.items()}
-        npos = sum(len(v) for v in gts.values())
-        preds = [(float(b['detection_score']), t, b) for t, (_, p) in fb.items() for b in p if b['detection_name'] == c]
-        # highest score first; equal scores (CenterPoint's are rounded to 2 dp): the later box first, the
-        # devkit's order (its sort of (score, index) reversed), so that the two figures are comparable
-        preds = [x for _, x in sorted(enumerate(preds), key=lambda e: (-e[1][0], -e[0]))]
+        g = [(t, b['translation'][:2]) for t, (gl, _) in fb.items() for b in gl if b['detection_name'] == c]
+        d = [(t, b['translation'][:2], float(b['detection_score'])) for t, (_, pl) in fb.items() for b in pl
+             if b['detection_name'] == c]
+        g_key = np.array([x[0] for x in g])
+        g_xy = np.array([x[1] for x in g], float).reshape(-1, 2)
+        d_key = np.array([x[0] for x in d])
+        d_xy = np.array([x[1] for x in d], float).reshape(-1, 2)
+        d_score = np.array([x[2] for x in d], float)
         aps[c] = {}
         for th in DIST_THS:
-            if npos == 0:
-                aps[c][th] = 0.0
-                continue
-            used = {t: np.zeros(len(v), bool) for t, v in gts.items()}
-            tp = np.zeros(len(preds))
-            for k, (_, t, b) in enumerate(preds):
-                g = gts[t]
-                if not g:
-                    continue
-                d = np.hypot(*(np.array([x['translation'][:2] for x in g]) - np.array(b['translation'][:2])).T)
-                d[used[t]] = np.inf
-                j = int(np.argmin(d))
-                if d[j] < th:
-                    used[t][j] = True
-                    tp[k] = 1
-            if not tp.any():
-                aps[c][th] = 0.0
-                continue
-            ctp = np.cumsum(tp)
-            prec = ctp / np.arange(1, len(tp) + 1)
-            rec = ctp / npos
-            r = np.linspace(0, 1, 101)
-            p = np.interp(r, rec, prec, right=0)
-            p = p[int(round(100 * min_recall)) + 1:] - min_precision
-            aps[c][th] = float(np.mean(np.clip(p, 0, None)) / (1 - min_precision))
+            ap, _ = kitti_eval.center_distance_ap(g_key, g_xy, d_key, d_xy, d_score, th)
+            aps[c][th] = 0.0 if ap is None else ap  # no GT: AP 0, as the devkit counts it
     return aps
 
 
