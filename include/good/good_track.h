@@ -99,7 +99,7 @@ typedef struct good_track_class_config {
     uint8_t min_hits;    /**< detections (hits) before a track is confirmed, >= 1 */
     uint8_t max_age;     /**< missed frames after which a track dies, >= 1 */
     float tentative_score_scale; /**< score factor of a detection whose track is not confirmed yet (emitted
-                                      with track_id 0), in [0, 1]; default 1 (Car, Pedestrian), 0.5 (others) */
+                                      with track_id 0), in [0, 1]; default 1, Cyclist 0.5 */
     float confirm_score; /**< a track is also confirmed by one detection scoring at least this (fused score,
                               [0, 1] scale); > 1: only min_hits confirms */
     uint8_t emit_coast_frames; /**< a confirmed track that missed up to this many consecutive frames (and fewer

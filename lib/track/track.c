@@ -34,7 +34,8 @@ void good_track_config_default(good_track_config_t *cfg)
         k->fallback_m = 0.0f;
         k->min_hits = 3;
         k->max_age = 2;
-        k->tentative_score_scale = 0.5f; /* measured on the dev sequences: Cyclist 3D mod +0.9 */
+        k->tentative_score_scale = 1.0f; /* the detection's score: 0.5 is measured for Cyclist only (below); on
+                                          * nuScenes' motorcycle (17 GT boxes) it cost 12 AP */
         k->confirm_score = 2.0f;         /* off */
         k->emit_coast_frames = 0;
         k->coast_min_hits = 1;
@@ -76,6 +77,7 @@ void good_track_config_default(good_track_config_t *cfg)
     /* --family track-temporal-cyc --objective cyc, 8 of 11 folds: a confirmed track missed for one frame emits its
      * prediction at half score. In-sample over no tracker: 3D moderate +4.87, BEV moderate +5.22, no cell lower */
     cfg->cls[GOOD_CLASS_CYCLIST].emit_coast_frames = 1;
+    cfg->cls[GOOD_CLASS_CYCLIST].tentative_score_scale = 0.5f; /* --family track-temporal-cyc: every fold */
     cfg->max_tracks = GOOD_MAX_TRACKS;
     cfg->coast_decay = 0.5f;
     cfg->max_gap_s = 1.0f;
