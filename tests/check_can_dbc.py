@@ -61,7 +61,11 @@ def check_value(sig, raw, phys, want, clamped_flag, errs, stats):
     """One scaled signal against the encoded float; returns a failure text or None."""
     inv = (1 << sig.length) - 1
     if math.isnan(want):
+        if sig.name.startswith(("Vx", "Vy")):
+            stats["velocity_invalid"] += 1  # not estimated yet (velocity_valid 0): the invalid value
         return None if raw == inv else f"{sig.name}: NaN sent as raw {raw}, not the invalid {inv}"
+    if sig.name.startswith(("Vx", "Vy")):
+        stats["velocity_valid"] += 1
     if raw == inv:
         return f"{sig.name}: {want} sent as the invalid value"
     lo, hi = sig.minimum, sig.maximum
@@ -179,7 +183,11 @@ def check_layout(exe, root, seq, fd, tmp, max_objects=None):
             fails.append(f"frame {f}: header Clamped {hdr['Clamped']}, objects clamped {any_clamped}")
     worst = ", ".join(f"{k} {v:.3f}" for k, v in sorted(errs.items()))
     print(f"{name}: {len(frames)} frames, {n_msgs} messages, {n_obj} objects decoded with {os.path.basename(dbc_path)}; "
-          f"{stats['clamped']} values outside the DBC range (clamped and flagged); worst |error| / step: {worst}")
+          f"{stats['clamped']} values outside the DBC range (clamped and flagged); velocity components valid "
+          f"{stats['velocity_valid']}, sent as invalid (not estimated yet) {stats['velocity_invalid']}; "
+          f"worst |error| / step: {worst}")
+    if stats["velocity_valid"] == 0 or stats["velocity_invalid"] == 0:
+        fails.append("the log should hold both valid and not-yet-valid velocities")
     for x in fails[:20]:
         print("FAIL", x)
     return len(fails)

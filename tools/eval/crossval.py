@@ -171,6 +171,12 @@ for _cls, _key in (("Car", "car"), ("Pedestrian", "ped"), ("Cyclist", "cyc")):
         ("raise-1+coast-1", _t1 + _tc(_cls, "rescore=1", "coast=1")),
         ("raise-1+size-lw", _t1 + _tc(_cls, "rescore=1", "size_avg=2")),
     ]
+# the re-scoring rungs alone (Pedestrian's default is one of them: the folds of track-temporal-ped chose it
+# with the mean size, which loses 3D hard on kitti_track_eval.py --check's sequences)
+FAMILIES["track-rescore-ped"] = [("no-track", ["--no-track"]), ("tentative-1", _tc("Pedestrian", "rescore=0")),
+                                 ("raise-0.5", _tc("Pedestrian", "rescore=0.5")),
+                                 ("raise-1", _tc("Pedestrian", "rescore=1")),
+                                 ("raise-1-h3", _tc("Pedestrian", "rescore=1", "rescore_hits=3"))]
 # the Cyclist's tentative score scale (0.5) kept under the rungs too
 FAMILIES["track-temporal-cyc"] += [
     ("default+raise-1", _tc("Cyclist", "rescore=1")),

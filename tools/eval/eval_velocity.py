@@ -98,13 +98,31 @@ def pair(est, gt, cls, dist=2.0, with_ref=False):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("good_kitti")
-    ap.add_argument("--root", required=True)
+    ap.add_argument("--root", help="the KITTI tracking root (required unless --ref-only)")
     ap.add_argument("--seqs", help="comma-separated (default: seqmaps/dev.seqmap)")
     ap.add_argument("--det3d", default="pointrcnn")
     ap.add_argument("--extra", default="", help="more good-kitti arguments")
     ap.add_argument("--half-window", type=int, default=2, help="K of the reference's central difference")
     ap.add_argument("--out", help="work folder (default: a temporary one)")
+    ap.add_argument("--ref-only", metavar="CAN_REF",
+                    help="only count the reported speeds of a --can-ref file (e.g. good-replay's on the bundled "
+                         "log) per class against the limits; no reference")
     a = ap.parse_args()
+    if a.ref_only:
+        speeds = {c: [] for c in LIMIT}
+        for objs in tracked(a.ref_only).values():
+            for o in objs:
+                speeds[o[0]].append(float(np.hypot(o[3], o[4])))
+        print(f"eval_velocity: {a.ref_only}: reported velocities per class\n")
+        print("| class | reported | over the limit | largest (m/s) |")
+        print("|---|---:|---|---:|")
+        for c in LIMIT:
+            sp = np.array(speeds[c])
+            print(f"| {c} | {len(sp)} | {int((sp > LIMIT[c]).sum())} (> {LIMIT[c]:g} m/s) | "
+                  f"{sp.max() if len(sp) else float('nan'):.1f} |")
+        return 0
+    if a.root is None:
+        ap.error("--root is required (or --ref-only)")
     if not os.path.isdir(a.root):
         print(f"SKIPPED: {a.root} not found")
         return 77
