@@ -344,6 +344,31 @@ static void test_fuser_two_cameras_match_once(void **state)
     assert_int_equal(s.n_matched, 1);
     assert_int_equal(s.n_matched_2d, 1);
     assert_int_equal(s.n_unmatched_2d, 1); /* the other camera's box is left for the add stage */
+    assert_true(out[0].score_2d == 0.9f);
+
+    /* GOOD_MULTICAM_BOTH: both cameras' boxes are the object's (none left for add), the highest 2D score */
+    good_fuser_deinit(&g_fuser);
+    g_cfg.multicam = GOOD_MULTICAM_BOTH;
+    assert_int_equal(good_fuser_init(&g_fuser, &g_cfg, &g_calib), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&g_fuser, g_ws, sizeof g_ws), GOOD_OK);
+    b2a.score = 0.6f;
+    b2b.score = 0.8f;
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 4, &n, &s), GOOD_OK);
+    check_identity(&s);
+    assert_int_equal(n, 1);
+    assert_int_equal(s.n_matched, 1);
+    assert_int_equal(s.n_matched_2d, 2);
+    assert_int_equal(s.n_unmatched_2d, 0);
+    assert_true(out[0].score_2d == 0.8f);
+    g_cfg.multicam = GOOD_MULTICAM_BEST;
+    assert_int_equal(good_fuser_step(&g_fuser, &fr, out, 4, &n, &s), GOOD_OK); /* the config is by pointer */
+    assert_int_equal(s.n_matched_2d, 1);
+    g_cfg.multicam = 2;
+    good_fuser_deinit(&g_fuser);
+    assert_int_equal(good_fuser_init(&g_fuser, &g_cfg, &g_calib), GOOD_ERR_INVAL);
+    g_cfg.multicam = GOOD_MULTICAM_BEST;
+    assert_int_equal(good_fuser_init(&g_fuser, &g_cfg, &g_calib), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&g_fuser, g_ws, sizeof g_ws), GOOD_OK);
 }
 
 static void test_fuser_bad_input_is_counted(void **state)

@@ -924,6 +924,21 @@ static void test_track_rescore_and_mean_size(void **state)
         assert_int_equal(step((int64_t)f * 100000, &o, 1, NULL, &n, &s), GOOD_OK);
     }
     good_assert_near_d(g_out[0].box.score, 0.75, 1e-6); /* 1 - (1 - 0.5)^2 */
+
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_mode = GOOD_TRACK_RESCORE_RAISE_MAX;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_hits = 2;
+    assert_int_equal(good_track_init(&g_st, &cfg), GOOD_OK);
+    for (f = 0; f < 3; f++) {
+        const float sp[3] = {0.9f, 0.2f, 0.4f};
+        o = obj(5.0f, 0.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, sp[f]);
+        assert_int_equal(step((int64_t)f * 100000, &o, 1, NULL, &n, &s), GOOD_OK);
+        if (f == 0) {
+            good_assert_near_d(g_out[0].box.score, 0.9, 1e-6); /* max(0.9, 0.9 * 1/2) */
+        } else {
+            good_assert_near_d(g_out[0].box.score, 0.9, 1e-6); /* the peak, in full from the second hit */
+        }
+    }
 }
 
 static void test_track_config_rejected(void **state)
@@ -952,7 +967,7 @@ static void test_track_config_rejected(void **state)
     assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
     c = g_cfg; c.cls[0].rescore_w = 1.1f;
     assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
-    c = g_cfg; c.cls[0].rescore_mode = 3;
+    c = g_cfg; c.cls[0].rescore_mode = 4;
     assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);
     c = g_cfg; c.cls[0].rescore_hits = 0;
     assert_int_equal(good_track_init(&g_st, &c), GOOD_ERR_INVAL);

@@ -53,6 +53,15 @@ typedef enum good_score_fuse {
 } good_score_fuse_t;
 
 /** Fuser parameters (every field has a default: good_fuser_config_default). */
+
+/** A 3D box whose centre is in several cameras and that is matched in more than one of them. */
+typedef enum good_multicam {
+    GOOD_MULTICAM_BEST = 0, /**< the most confident camera's pair is the box's; another camera's 2D box of it stays
+                                 unmatched (the add stage's `explained` test keeps it from becoming a second object) */
+    GOOD_MULTICAM_BOTH = 1  /**< every camera's pair counts: each matched 2D box is used (none goes to add), the 2D
+                                 score is the highest of them; refine still uses the most confident camera */
+} good_multicam_t;
+
 typedef struct good_fuser_config {
     good_match_config_t match;   /**< matching */
     good_refine_config_t refine; /**< refinement */
@@ -83,6 +92,7 @@ typedef struct good_fuser_config {
     good_score_map_t score3d;    /**< raw 3D score -> [0, 1] */
     good_score_map_t score2d;    /**< raw 2D score -> [0, 1] */
     uint8_t score_fuse;          /**< good_score_fuse_t for refined objects */
+    uint8_t multicam;            /**< good_multicam_t: a 3D box matched in several cameras (default BEST) */
     float score_boost;           /**< for GOOD_FUSE_BOOST, in [0, 1] */
     float ground_plane[3];       /**< z_ground(x, y) = c0 + c1 x + c2 y (LiDAR frame, m): a second copy of
                                       ground.plane, which is the one used (the grid's fallback, add's ray, refine
@@ -173,6 +183,7 @@ typedef struct good_fuser {
     good_box2d_t best_box2d[GOOD_MAX_BOXES_3D]; /**< per 3D box: its best 2D box over the cameras */
     float best_iou2d[GOOD_MAX_BOXES_3D]; /**< IoU of that 2D box with the box's projected rectangle (the refine gate) */
     float best_conf[GOOD_MAX_BOXES_3D];
+    float max_s2[GOOD_MAX_BOXES_3D];       /**< per 3D box: the highest 2D score of its matches over the cameras */
     int8_t best_cam[GOOD_MAX_BOXES_3D];
     int16_t best_idx2d[GOOD_MAX_BOXES_3D];   /**< its input index */
     int16_t best_pos2d[GOOD_MAX_BOXES_3D];   /**< its position in that camera's validated list */

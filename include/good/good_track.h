@@ -82,8 +82,10 @@ typedef enum good_track_box {
 typedef enum good_track_rescore {
     GOOD_TRACK_RESCORE_MIX = 0,   /**< (1 - w) s + w m min(1, n / H): may lower a weak track's score */
     GOOD_TRACK_RESCORE_RAISE = 1, /**< max(s, the mix): a consistent track lifts a weak frame, nothing is lowered */
-    GOOD_TRACK_RESCORE_NOISY_OR = 2 /**< max(s, (1 - w) s + w (1 - (1 - m)^min(n, H))): n consistent detections
-                                        count as n independent pieces of evidence */
+    GOOD_TRACK_RESCORE_NOISY_OR = 2, /**< max(s, (1 - w) s + w (1 - (1 - m)^min(n, H))): n consistent detections
+                                         count as n independent pieces of evidence */
+    GOOD_TRACK_RESCORE_RAISE_MAX = 3 /**< max(s, (1 - w) s + w M min(1, n / H)), M the track's highest detection
+                                         score */
 } good_track_rescore_t;
 
 /** Per-class association and life-cycle parameters. */
@@ -162,6 +164,7 @@ typedef struct good_track {
     uint16_t misses;     /**< consecutive frames without a detection */
     bool confirmed;      /**< hits reached min_hits */
     float score_mean;    /**< running mean of the associated detections' scores (last 10, exponential after) */
+    float score_peak;    /**< the highest associated detection score of the track */
     float size_mean[3];  /**< running mean of the associated detections' l, w, h (same weights) */
     float hit_pos[3];    /**< centre of the last associated detection, tracker frame (m) */
     int64_t hit_t_us;    /**< time of the last associated detection (us) */

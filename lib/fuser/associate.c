@@ -66,6 +66,12 @@ void good_fuser_match(good_fuser_t *f, const good_frame_t *in, size_t n3, good_f
         (void)good_match_step(&f->match, f->cand, m, f->b2[c], n2, f->pairs, GOOD_MAX_BOXES_3D, &np);
         for (p = 0; p < np; p++) {
             const size_t i3 = f->cand[f->pairs[p].cand].idx;
+            if (cfg->multicam == (uint8_t)GOOD_MULTICAM_BOTH) {
+                f->used2d[c][f->pairs[p].box2d] = 1u; /* this camera's view of the box: matched, not for add */
+            }
+            if (f->b2[c][f->pairs[p].box2d].score > f->max_s2[i3]) {
+                f->max_s2[i3] = f->b2[c][f->pairs[p].box2d].score;
+            }
             if (f->pairs[p].conf > f->best_conf[i3]) {
                 f->best_conf[i3] = f->pairs[p].conf;
                 f->best_cam[i3] = (int8_t)c;

@@ -202,6 +202,7 @@ good_status_t good_fuser_init(good_fuser_t *f, const good_fuser_config_t *cfg, c
         return GOOD_ERR_CAPACITY;
     }
     if (!score_map_ok(&cfg->score3d) || !score_map_ok(&cfg->score2d) || cfg->score_fuse > GOOD_FUSE_BOOST ||
+        cfg->multicam > (uint8_t)GOOD_MULTICAM_BOTH ||
         !(cfg->score_boost >= 0.0f && cfg->score_boost <= 1.0f) || !(cfg->w_near_m > 0.0f) ||
         !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
         !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2]) || !(cfg->kod_min_height_px >= 0.0f) ||

@@ -53,6 +53,7 @@ size_t good_fuser_ingest_3d(good_fuser_t *f, const good_frame_t *in, good_fuser_
         f->b3[i].yaw = good_wrap_pi(f->b3[i].yaw);
         f->b3[i].score = good_score_normalise(&cfg->score3d, f->b3[i].score);
         f->best_conf[i] = 0.0f;
+        f->max_s2[i] = 0.0f;
         f->best_cam[i] = -1;
         f->best_idx2d[i] = -1;
         f->best_pos2d[i] = -1;

@@ -57,7 +57,7 @@ size_t good_fuser_refine(good_fuser_t *f, size_t n3, const good_ground_state_t *
         (void)memset(o, 0, sizeof *o);
         o->box = f->b3[i];
         o->score_3d = f->b3[i].score;
-        o->score_2d = f->best_box2d[i].score;
+        o->score_2d = cfg->multicam == (uint8_t)GOOD_MULTICAM_BOTH ? f->max_s2[i] : f->best_box2d[i].score;
         o->match_conf = f->best_conf[i];
         o->provenance = GOOD_PROV_REFINED;
         o->camera = f->best_cam[i];

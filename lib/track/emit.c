@@ -26,7 +26,7 @@ static void box_to_sensor(const good_pose3_t *T, const good_box3d_t *b, good_box
 /* The score a track's detection (score s) is emitted with: temporal re-scoring (rescore_w), see good_track.h. */
 static float track_score(const good_track_class_config_t *k, const good_track_t *t, float s)
 {
-    float ramp, r;
+    float r;
     if (!(k->rescore_w > 0.0f)) {
         return s;
     }
@@ -39,9 +39,10 @@ static float track_score(const good_track_class_config_t *k, const good_track_t 
         }
         r = (1.0f - k->rescore_w) * s + k->rescore_w * (1.0f - miss);
     } else {
-        ramp = (float)t->hits / (float)k->rescore_hits;
+        float ramp = (float)t->hits / (float)k->rescore_hits;
         ramp = ramp < 1.0f ? ramp : 1.0f;
-        r = (1.0f - k->rescore_w) * s + k->rescore_w * t->score_mean * ramp;
+        r = (1.0f - k->rescore_w) * s +
+            k->rescore_w * (k->rescore_mode == GOOD_TRACK_RESCORE_RAISE_MAX ? t->score_peak : t->score_mean) * ramp;
         if (k->rescore_mode == GOOD_TRACK_RESCORE_MIX) {
             return r;
         }

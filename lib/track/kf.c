@@ -136,8 +136,10 @@ void good_track_note_hit(good_track_t *t, const good_box3d_t *b, int64_t t_us)
     int i;
     if (t->hits <= 1u) {
         t->score_mean = b->score;
+        t->score_peak = b->score;
     } else {
         t->score_mean += w * (b->score - t->score_mean);
+        t->score_peak = fmaxf(b->score, t->score_peak);
     }
     for (i = 0; i < 3; i++) {
         if (t->hits <= 1u) {

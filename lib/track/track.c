@@ -65,10 +65,12 @@ void good_track_config_default(good_track_config_t *cfg)
     cfg->cls[GOOD_CLASS_PEDESTRIAN].min_hits = 1;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].max_age = 4;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].gate_m = 5.0f;
-    /* temporal re-scoring: the track's mean score raises a weak frame (crossval.py --family track-temporal-ped
-     * --objective ped; docs/stages/track.md). In-sample over no tracker: every cell up, 3D moderate +0.87. The
-     * folds chose it with the track's mean l, w (10 of 11; BEV moderate +5.47) but that costs 3D hard 1.48 on the
-     * six sequences of kitti_track_eval.py --check: the mean size stays an option (size_avg) */
+    /* temporal re-scoring: a weak frame of a track is raised to the track's mean score (crossval.py --family
+     * track-rescore-ped --objective ped; docs/stages/track.md): held out over no tracker every cell up, 3D
+     * moderate +0.91. The folds preferred the track's highest score (RAISE_MAX, +1.14 held out) but it lowers 15
+     * Pedestrian cells on 8 sequences (0007 3D easy -2.99; the mean: 4, >= -0.24) and on nuScenes pedestrian AP
+     * (CenterPoint -3.8, MEGVII -2.3; the mean: -0.2, +0.2): an option. The mean l, w (size_avg) costs 3D cells
+     * held out and on kitti_track_eval.py --check's sequences: an option too */
     cfg->cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
     cfg->cls[GOOD_CLASS_CYCLIST].metric = GOOD_TRACK_DIST_3D;
     cfg->cls[GOOD_CLASS_CYCLIST].threshold = -6.0f;
@@ -78,6 +80,8 @@ void good_track_config_default(good_track_config_t *cfg)
      * prediction at half score. In-sample over no tracker: 3D moderate +4.87, BEV moderate +5.22, no cell lower */
     cfg->cls[GOOD_CLASS_CYCLIST].emit_coast_frames = 1;
     cfg->cls[GOOD_CLASS_CYCLIST].tentative_score_scale = 0.5f; /* --family track-temporal-cyc: every fold */
+    /* not the peak raise (--family track-peak-cyc chose it halfway in 10 of 11 folds, held out +5.61 against
+     * +4.88): nuScenes bicycle AP -1.3 with it (-0.6 without), and 0004 loses more */
     cfg->max_tracks = GOOD_MAX_TRACKS;
     cfg->coast_decay = 0.5f;
     cfg->max_gap_s = 1.0f;
@@ -123,7 +127,7 @@ good_status_t good_track_init(good_track_state_t *st, const good_track_config_t 
             !pos_finite(k->gate_m) || !nonneg_finite(k->fallback_m) || k->min_hits < 1 || k->max_age < 1 ||
             !unit_interval(k->tentative_score_scale) || !(k->confirm_score >= 0.0f) || k->coast_min_hits < 1 ||
             k->box_output > GOOD_TRACK_BOX_FILTERED || !nonneg_finite(k->max_speed_mps) || k->vel_min_hits < 2 ||
-            k->size_avg > 2u || k->rescore_mode > GOOD_TRACK_RESCORE_NOISY_OR || !unit_interval(k->rescore_w) || k->rescore_hits < 1 ||
+            k->size_avg > 2u || k->rescore_mode > GOOD_TRACK_RESCORE_RAISE_MAX || !unit_interval(k->rescore_w) || k->rescore_hits < 1 ||
             !nonneg_finite(k->p0_vel_m2s2)) {
             return GOOD_ERR_INVAL;
         }

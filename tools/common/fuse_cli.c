@@ -11,6 +11,8 @@ void fuse_cli_usage(FILE *f)
     fputs("  stage switches: --no-kod --no-refine --no-add --no-track --baseline (every stage off)\n"
           "              --kod (keep-or-delete on where the detector's default is off: pointgnn)\n"
           "  --matching one-sided|mutual   (default mutual)\n"
+          "  --multicam best|both          (a box matched in several cameras: the most confident one's pair, or\n"
+          "                                every pair used, the highest 2D score; default best)\n"
           "  --match-norm class|paper      (default class: eq. 3-7 within each class; paper: over every box)\n"
           "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
@@ -29,7 +31,7 @@ void fuse_cli_usage(FILE *f)
           "              --track-tentative-scale S  --track-coast N  --track-coast-decay D  --track-fallback M\n"
           "              --track-class CLASS.FIELD=V (min_hits max_age coast coast_min_hits\n"
           "              confirm tentative fallback threshold filtered=0|1 max_speed vel_min_hits\n"
-          "              size_avg=0|1|2 rescore=W rescore_hits=N rescore_mode=0|1|2 (mix raise noisy-or) p0_vel=V)\n"
+          "              size_avg=0|1|2 rescore=W rescore_hits=N rescore_mode=0|1|2|3 (mix raise noisy-or raise-peak) p0_vel=V)\n"
           "              --track-p0-vel V ((m/s)^2)  --track-gate-slack M  --track-ego-speed V (m/s)\n"
           "              --stats FILE  --objects FILE (provenance per result line)  --quiet\n",
           f);
@@ -205,6 +207,11 @@ int fuse_cli_arg(fuse_cli_t *o, int argc, char **argv, int *i)
         cfg->enable_add = false;
         cfg->enable_ground = false;
         o->track = false;
+    }
+    else if (ARG("--multicam")) {
+        if (strcmp(v, "best") == 0) cfg->multicam = GOOD_MULTICAM_BEST;
+        else if (strcmp(v, "both") == 0) cfg->multicam = GOOD_MULTICAM_BOTH;
+        else goto bad;
     }
     else if (ARG("--matching")) {
         if (strcmp(v, "one-sided") == 0) cfg->match.mode = GOOD_MATCH_ONE_SIDED;

@@ -176,7 +176,19 @@ for _cls, _key in (("Car", "car"), ("Pedestrian", "ped"), ("Cyclist", "cyc")):
 FAMILIES["track-rescore-ped"] = [("no-track", ["--no-track"]), ("tentative-1", _tc("Pedestrian", "rescore=0")),
                                  ("raise-0.5", _tc("Pedestrian", "rescore=0.5")),
                                  ("raise-1", _tc("Pedestrian", "rescore=1")),
-                                 ("raise-1-h3", _tc("Pedestrian", "rescore=1", "rescore_hits=3"))]
+                                 ("raise-1-h3", _tc("Pedestrian", "rescore=1", "rescore_hits=3")),
+                                 ("peak-0.5", _tc("Pedestrian", "rescore=0.5", "rescore_mode=3")),
+                                 ("peak-1", _tc("Pedestrian", "rescore=1", "rescore_mode=3")),
+                                 ("peak-1-h3", _tc("Pedestrian", "rescore=1", "rescore_mode=3", "rescore_hits=3"))]
+# the peak raise (a track's highest score lifts its weaker frames) for Car and Cyclist, on today's defaults
+FAMILIES["track-peak-car"] = [("no-track", ["--no-track"]), ("default", []),
+                              ("peak-0.5", _tc("Car", "rescore=0.5", "rescore_mode=3")),
+                              ("peak-1", _tc("Car", "rescore=1", "rescore_mode=3")),
+                              ("peak-1-h3", _tc("Car", "rescore=1", "rescore_mode=3", "rescore_hits=3"))]
+FAMILIES["track-peak-cyc"] = [("no-track", ["--no-track"]), ("default", []),
+                              ("peak-0.5", _tc("Cyclist", "rescore=0.5", "rescore_mode=3")),
+                              ("peak-1", _tc("Cyclist", "rescore=1", "rescore_mode=3")),
+                              ("peak-1-h3", _tc("Cyclist", "rescore=1", "rescore_mode=3", "rescore_hits=3"))]
 # the Cyclist's tentative score scale (0.5) kept under the rungs too
 FAMILIES["track-temporal-cyc"] += [
     ("default+raise-1", _tc("Cyclist", "rescore=1")),
