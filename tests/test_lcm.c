@@ -655,6 +655,13 @@ static void test_lcm_pose_channel_interpolated_and_counted(void **state)
     assert_int_equal(pc->n_missing, 2);
     /* poses are not inputs of a frame: the collector's counters did not move */
     assert_int_equal(good_lcm_collector_counters(&g_col)->rx_messages, 0);
+    /* 2000 km from the first pose: refused (the tracker's float state would lose its metres) */
+    {
+        const double far[3] = {1000.0 + 2.0e6, 2000.0, 5.0};
+        assert_int_equal(good_lcm_encode_pose(1300000, far, q0, g_buf, sizeof g_buf, &len), GOOD_OK);
+        assert_int_equal(good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, g_buf, len, 5), GOOD_ERR_RANGE);
+        assert_int_equal(pc->drop_invalid, 3);
+    }
 }
 
 int main(void)

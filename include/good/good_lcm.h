@@ -104,7 +104,8 @@ typedef struct good_lcm_poses_config {
  *  stream that has started ends in n_exact, n_interpolated, n_nearest or n_missing. */
 typedef struct good_lcm_pose_counters {
     uint64_t n_rx;           /**< pose messages pushed */
-    uint64_t drop_invalid;   /**< non-finite, quaternion norm off 1 by 1e-3 or more, negative time (or failed decode) */
+    uint64_t drop_invalid;   /**< non-finite, quaternion norm off 1 by 1e-3 or more, negative time, more than
+                                  1000 km from the first pose (or failed decode) */
     uint64_t drop_late;      /**< not newer than the newest held */
     uint64_t n_exact;        /**< frames whose time a pose has exactly */
     uint64_t n_interpolated; /**< frames between two poses at most max_gap_us apart */
@@ -131,8 +132,9 @@ void good_lcm_poses_config_default(good_lcm_poses_config_t *cfg);
 good_status_t good_lcm_poses_init(good_lcm_poses_t *p, const good_lcm_poses_config_t *cfg);
 /**
  * @brief One pose: p_fixed = R(q) p_lidar + pos at t_us (the sweeps' clock). Untrusted: a non-finite value, a
- *        quaternion whose norm is off 1, a negative time, or a time not after the newest pose is dropped and
- *        counted (GOOD_ERR_RANGE). The first pose's position becomes the fixed frame's origin.
+ *        quaternion whose norm is off 1, a negative time, a position more than 1000 km from the first pose, or a
+ *        time not after the newest pose is dropped and counted (GOOD_ERR_RANGE). The first pose's position
+ *        becomes the fixed frame's origin.
  */
 good_status_t good_lcm_poses_push(good_lcm_poses_t *p, int64_t t_us, const double pos[3], const double q_wxyz[4]);
 /**

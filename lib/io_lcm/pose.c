@@ -13,6 +13,9 @@
 #include "good/good_lcm.h"
 #include "good_core_internal.h"
 
+/* a pose farther than this from the stream's first one is refused (m): 1000 km, float keeps 0.1 m there */
+#define GOOD_LCM_POSE_MAX_RANGE_M 1.0e6
+
 void good_lcm_poses_config_default(good_lcm_poses_config_t *cfg)
 {
     GOOD_ASSERT(cfg != NULL);
@@ -64,7 +67,14 @@ good_status_t good_lcm_poses_push(good_lcm_poses_t *p, int64_t t_us, const doubl
             return GOOD_ERR_RANGE;
         }
     }
-    if (!p->have_origin) {
+    if (p->have_origin) {
+        for (i = 0; i < 3; i++) {
+            if (!(fabs(pos[i] - p->origin[i]) < GOOD_LCM_POSE_MAX_RANGE_M)) {
+                p->cnt.drop_invalid++; /* farther from the first pose than any drive: the float state would break */
+                return GOOD_ERR_RANGE;
+            }
+        }
+    } else {
         memcpy(p->origin, pos, sizeof p->origin);
         p->have_origin = true;
     }

@@ -2,14 +2,16 @@
 /*
  * libFuzzer harness: one LCM payload through decode + validation.
  * [selector u8][payload]: the selector picks the channel given to
- * good_lcm_io_ingest (det3d, det2d, points, calib, an unknown one), or one of
+ * good_lcm_io_ingest (det3d, det2d, points, calib, an unknown one, the pose), or one of
  * the subscriber-side decoders (good_lcm_decode_objects, _diag_counts).
  * Findings: a crash or sanitizer report, and any broken invariant:
  *   - ingest counts the payload once (rx_messages + 1);
  *   - a rejected payload is in exactly one drop counter, an accepted one in none;
  *   - an accepted det3d / points message gives a frame (flush) within the capacities,
  *     whose points are all finite;
- *   - a decoded objects_t re-encodes and decodes to the same objects.
+ *   - a decoded objects_t re-encodes and decodes to the same objects;
+ *   - a pose payload is counted once in the pose counters (accepted, or in one drop counter), never in the
+ *     collector's, and an accepted pose gives a finite pose at its own time.
  */
 #include <math.h>
 #include <stdbool.h>
@@ -85,7 +87,35 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     if (size < 1u) {
         return 0;
     }
-    sel = data[0] % 7u;
+    sel = data[0] % 8u;
+    if (sel == 7u) {
+        const good_lcm_pose_counters_t *pc = good_lcm_poses_counters(good_lcm_io_poses(&g_io));
+        const good_lcm_pose_counters_t pb = *pc;
+        const good_lcm_counters_t cb = *good_lcm_collector_counters(&g_col);
+        good_pose3_t T;
+        int k;
+        st = good_lcm_io_ingest(&g_io, GOOD_LCM_CH_POSE, data + 1, size - 1u, 1000);
+        FZ_CHECK(pc->n_rx == pb.n_rx + 1u);
+        FZ_CHECK(good_lcm_collector_counters(&g_col)->rx_messages == cb.rx_messages);
+        if (st == GOOD_OK) {
+            FZ_CHECK(pc->drop_invalid == pb.drop_invalid && pc->drop_late == pb.drop_late);
+        } else {
+            FZ_CHECK(st == GOOD_ERR_RANGE);
+            FZ_CHECK(pc->drop_invalid + pc->drop_late == pb.drop_invalid + pb.drop_late + 1u);
+        }
+        if (st == GOOD_OK && size - 1u >= 16u) {
+            int64_t t = 0; /* the pose's own time: the big-endian int64 after the 8-byte fingerprint */
+            for (k = 0; k < 8; k++) {
+                t = (int64_t)(((uint64_t)t << 8) | data[1 + 8 + k]);
+            }
+            FZ_CHECK(good_lcm_poses_at(good_lcm_io_poses(&g_io), t, &T) == GOOD_OK);
+            for (k = 0; k < 9; k++) {
+                FZ_CHECK(isfinite(T.R[k]));
+            }
+            FZ_CHECK(isfinite(T.t[0]) && isfinite(T.t[1]) && isfinite(T.t[2]));
+        }
+        return 0;
+    }
     if (sel == 5u) {
         check_objects_roundtrip(data + 1, size - 1u);
         return 0;

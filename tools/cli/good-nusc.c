@@ -491,8 +491,9 @@ int main(int argc, char **argv)
             if (res.tracked && !velocity_det3d) {
                 nusc_vel_to_global(o->velocity, Tgl, v);
             } else if (o->idx_3d >= 0) {
-                v[0] = D3.b[D3.off[si] + (size_t)o->idx_3d].v[0];
-                v[1] = D3.b[D3.off[si] + (size_t)o->idx_3d].v[1];
+                const nusc_box_t *d3 = &D3.b[D3.off[si]] + (uint16_t)o->idx_3d;
+                v[0] = d3->v[0];
+                v[1] = d3->v[1];
             }
             T.out_added += o->provenance == GOOD_PROV_ADDED;
             T.out_coast += o->provenance == GOOD_PROV_TRACKED;
