@@ -75,5 +75,18 @@ def test_tracked_reads_the_can_ref_lines(tmp_path):
                  "0 1 1 0 0 8.7 -6.3 -0.8 nan nan 0.9 0.7 1.7 -0.1 0.99\n"
                  "1 0 2 0 9 5 1 -0.8 3 4 1.8 0.6 1.7 0 0.9\n")
     t = ev.tracked(str(p))
-    assert t == {0: [("Car", 13.8, 4.6, 1.5, -2.0)], 1: [("Cyclist", 5.0, 1.0, 3.0, 4.0)]}
+    assert t == {0: [("Car", 13.8, 4.6, 1.5, -2.0, None)], 1: [("Cyclist", 5.0, 1.0, 3.0, 4.0, None)]}
     assert np.hypot(*t[1][0][3:]) == 5.0
+
+
+def test_variance_column_and_normalised_error(tmp_path):
+    p = tmp_path / "v.ref"
+    p.write_text("0 0 0 0 5 10.0 0.0 -0.7 3.0 4.0 4.4 1.8 1.9 0.5 0.99 0.25\n")
+    t = ev.tracked(str(p))
+    assert t == {0: [("Car", 10.0, 0.0, 3.0, 4.0, 0.25)]}
+    # paired with a label 0.5 m away whose reference velocity is (3, 3): error 1 m/s, error^2 / var = 4
+    trip = ev.pair(t[0], [("Car", 10.5, 0.0, 3.0, 3.0)], "Car", with_ref=True)
+    assert len(trip) == 1
+    err, sp, sp_ref, nees = trip[0]
+    assert abs(err - 1.0) < 1e-12 and abs(sp - 5.0) < 1e-12 and abs(sp_ref - np.hypot(3.0, 3.0)) < 1e-12
+    assert abs(nees - 4.0) < 1e-12

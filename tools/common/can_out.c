@@ -109,8 +109,9 @@ int can_out_open(can_out_t *c)
             perror(c->ref_path);
             return -1;
         }
-        fputs("# frame obj_index class provenance track_id x y z vx vy length width height yaw score "
-              "(the values encoded, LiDAR frame; vx vy nan while the velocity is not valid)\n",
+        fputs("# frame obj_index class provenance track_id x y z vx vy length width height yaw score velocity_var "
+              "(the values encoded, LiDAR frame; vx vy nan while the velocity is not valid; velocity_var the "
+              "tracker's (m/s)^2, not on the bus)\n",
               c->ref);
     }
     if (c->iface != NULL) {
@@ -164,10 +165,10 @@ int can_out_frame(can_out_t *c, const good_object_t *objs, size_t n, int64_t t_u
             const good_object_t *o = &objs[c->frame.src[k]];
             double vx = o->velocity_valid != 0u ? (double)o->velocity[0] : (double)NAN;
             double vy = o->velocity_valid != 0u ? (double)o->velocity[1] : (double)NAN;
-            fprintf(c->ref, "%u %zu %d %u %u %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", fc, k,
+            fprintf(c->ref, "%u %zu %d %u %u %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", fc, k,
                     o->box.class_id, o->provenance, o->track_id, (double)o->box.center[0], (double)o->box.center[1],
                     (double)o->box.center[2], vx, vy, (double)o->box.size_m[0], (double)o->box.size_m[1],
-                    (double)o->box.size_m[2], (double)o->box.yaw, (double)o->box.score);
+                    (double)o->box.size_m[2], (double)o->box.yaw, (double)o->box.score, (double)o->velocity_var);
         }
     }
     return 0;

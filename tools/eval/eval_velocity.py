@@ -66,7 +66,8 @@ def gt_velocities(root, seq, k):
 
 
 def tracked(ref_path):
-    """{frame: [(class, x, y, vx, vy)]} of the output objects with a velocity (track id != 0)."""
+    """{frame: [(class, x, y, vx, vy, var)]} of the output objects with a velocity (track id != 0); var the
+    tracker's variance per horizontal component ((m/s)^2; None where the file has no such column)."""
     out = {}
     for line in open(ref_path):
         p = line.split()
@@ -75,13 +76,14 @@ def tracked(ref_path):
         vx, vy = float(p[8]), float(p[9])
         if np.isnan(vx) or np.isnan(vy):
             continue
-        out.setdefault(int(p[0]), []).append((CLASS_OF[int(p[2])], float(p[5]), float(p[6]), vx, vy))
+        var = float(p[15]) if len(p) > 15 else None
+        out.setdefault(int(p[0]), []).append((CLASS_OF[int(p[2])], float(p[5]), float(p[6]), vx, vy, var))
     return out
 
 
 def pair(est, gt, cls, dist=2.0, with_ref=False):
     """Speed errors of the class's tracked objects paired with its labelled ones; with_ref: (error, estimated
-    speed, reference speed) triples."""
+    speed, reference speed, error^2 / variance or None) tuples."""
     e = [o for o in est if o[0] == cls]
     g = [o for o in gt if o[0] == cls]
     if not e or not g:
@@ -91,7 +93,10 @@ def pair(est, gt, cls, dist=2.0, with_ref=False):
     out = []
     for i, j in kitti_eval.nearest_pairs(d, dist):
         err = float(np.hypot(e[i][3] - g[j][3], e[i][4] - g[j][4]))
-        out.append((err, float(np.hypot(e[i][3], e[i][4])), float(np.hypot(g[j][3], g[j][4]))) if with_ref else err)
+        var = e[i][5] if len(e[i]) > 5 else None
+        nees = err * err / var if var is not None and var > 0 else None
+        out.append((err, float(np.hypot(e[i][3], e[i][4])), float(np.hypot(g[j][3], g[j][4])), nees)
+                   if with_ref else err)
     return out
 
 
@@ -133,6 +138,7 @@ def main():
     speeds = {c: [] for c in LIMIT}
     over = {c: {} for c in LIMIT}
     ghosts = {c: 0 for c in LIMIT}     # over the limit, and no labelled object beside it is over it
+    nees = {c: [] for c in LIMIT}      # error^2 / the tracker's variance per component, paired objects
     ref_over = {c: 0 for c in LIMIT}   # labelled objects whose reference speed is over the limit
     for s in seqs:
         ref = os.path.join(work, f"{s}.ref")
@@ -150,6 +156,7 @@ def main():
             for c in LIMIT:
                 trip = pair(objs, gt.get(f, []), c, with_ref=True)
                 err[c] += [t[0] for t in trip]
+                nees[c] += [t[3] for t in trip if t[3] is not None]
                 n_over = sum(1 for o in objs if o[0] == c and np.hypot(o[3], o[4]) > LIMIT[c])
                 ghosts[c] += n_over - sum(1 for t in trip if t[1] > LIMIT[c] and t[2] > LIMIT[c])
             for o in objs:
@@ -159,17 +166,27 @@ def main():
                     over[o[0]][s] = over[o[0]].get(s, 0) + 1
     print(f"eval_velocity: {len(seqs)} sequences, {a.det3d} + rrc, reference: central difference over "
           f"+-{a.half_window} frames of the labelled tracks (sensor frame)\n")
+    calib = []
     print("| class | paired | speed error median (m/s) | p95 | reported | over the limit | of them with no labelled "
           "object over it beside | reference over the limit | largest (m/s) |")
     print("|---|---:|---:|---:|---:|---|---:|---:|---:|")
     for c in LIMIT:
         e, sp = np.array(err[c]), np.array(speeds[c])
         n_over = sum(over[c].values())
+        nz = np.array(nees[c])
+        calib.append(f"| {c} | {len(nz)} | {100.0 * (nz <= 5.991).mean() if len(nz) else float('nan'):.1f} % | "
+                     f"{np.median(nz) if len(nz) else float('nan'):.2f} |")
         where = ", ".join(f"{s} {n}" for s, n in sorted(over[c].items()))
         print(f"| {c} | {len(e)} | {np.median(e) if len(e) else float('nan'):.2f} | "
               f"{np.percentile(e, 95) if len(e) else float('nan'):.2f} | {len(sp)} | "
               f"{n_over} (> {LIMIT[c]:g} m/s){': ' + where if where else ''} | {ghosts[c]} | {ref_over[c]} | "
               f"{sp.max() if len(sp) else float('nan'):.1f} |")
+    print("\nThe variance the tracker reports (velocity_var, per component) against the paired errors: a calibrated "
+          "2D Gaussian puts 95 % of |v - v_ref|^2 / var within 5.991 (chi-square, 2 degrees of freedom; the "
+          "reference's own error adds to it), with median 1.39.\n")
+    print("| class | paired with a variance | within the 95 % ellipse | median error^2 / var |")
+    print("|---|---:|---:|---:|")
+    print("\n".join(calib))
     return 0
 
 
