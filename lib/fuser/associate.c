@@ -4,6 +4,7 @@
  * that project into the image as candidates, good_match_step; each 3D box keeps its most confident
  * camera. Then the 2D accounting (which 2D boxes some 3D box kept).
  */
+#include <math.h>
 #include <string.h>
 
 #include "good/good_geometry.h"
@@ -68,9 +69,7 @@ void good_fuser_match(good_fuser_t *f, const good_frame_t *in, size_t n3, good_f
             const size_t i3 = f->cand[f->pairs[p].cand].idx;
             if (cfg->multicam == (uint8_t)GOOD_MULTICAM_BOTH) {
                 f->used2d[c][f->pairs[p].box2d] = 1u; /* this camera's view of the box: matched, not for add */
-            }
-            if (f->b2[c][f->pairs[p].box2d].score > f->max_s2[i3]) {
-                f->max_s2[i3] = f->b2[c][f->pairs[p].box2d].score;
+                f->max_s2[i3] = fmaxf(f->max_s2[i3], f->b2[c][f->pairs[p].box2d].score);
             }
             if (f->pairs[p].conf > f->best_conf[i3]) {
                 f->best_conf[i3] = f->pairs[p].conf;

@@ -50,7 +50,19 @@ static float track_score(const good_track_class_config_t *k, const good_track_t 
     return r > s ? r : s;
 }
 
-static void vel_to_sensor(const good_pose3_t *T, const float v[3], float o[3]);
+static void vel_to_sensor(const good_pose3_t *T, const float v[3], float o[3])
+{
+    int i;
+    if (T == NULL) {
+        o[0] = v[0];
+        o[1] = v[1];
+        o[2] = v[2];
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        o[i] = T->R[i] * v[0] + T->R[3 + i] * v[1] + T->R[6 + i] * v[2];
+    }
+}
 
 /* The velocity fields of o from track t: valid once confirmed with vel_min_hits detections; clamped to the
  * speed limit (counted); 0 while not valid. velocity_var is the filter's, also before. */
@@ -77,20 +89,6 @@ static void put_velocity(const good_track_state_t *st, const good_track_t *t, co
     vel_to_sensor(T, v, o->velocity);
     o->velocity_valid = 1u;
     s->n_vel_valid++;
-}
-
-static void vel_to_sensor(const good_pose3_t *T, const float v[3], float o[3])
-{
-    int i;
-    if (T == NULL) {
-        o[0] = v[0];
-        o[1] = v[1];
-        o[2] = v[2];
-        return;
-    }
-    for (i = 0; i < 3; i++) {
-        o[i] = T->R[i] * v[0] + T->R[3 + i] * v[1] + T->R[6 + i] * v[2];
-    }
 }
 
 /* More detections than out_cap: the lowest final scores (a tentative track's scaled) are marked with

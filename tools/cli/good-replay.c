@@ -155,8 +155,8 @@ static int on_frame(replay_t *r, const good_frame_t *f, const good_lcm_collector
         good_pose3_t T;
         const good_pose3_t *Tp =
             good_lcm_poses_at(good_lcm_io_poses(&r->io), f->t_us, &T) == GOOD_OK ? &T : NULL;
-    (void)good_fuser_track_step(&r->fuser, r->opt.track ? &r->tracker : NULL, f, Tp, fused, GOOD_MAX_OBJECTS,
-                                tracked, sizeof tracked / sizeof tracked[0], &res, &s, &tst);
+        (void)good_fuser_track_step(&r->fuser, r->opt.track ? &r->tracker : NULL, f, Tp, fused, GOOD_MAX_OBJECTS,
+                                    tracked, sizeof tracked / sizeof tracked[0], &res, &s, &tst);
     }
     st = res.fuse_status;
     objs = res.objs;

@@ -123,9 +123,9 @@ def _boxes_from_columns(seq_idx, types, num):
                  num[:, 5:9].copy(), num[:, 9:12].copy(), num[:, 12:15].copy(), num[:, 15].copy(), score)
 
 
-def read_kitti_file(path, seq_idx, with_score):
-    """Read a label_02 file (17 columns) or a result file (18 columns, with score)."""
-    ncol = 18 if with_score else 17
+def _read_rows(path, ncol, split):
+    """The whitespace-separated rows of a KITTI text file, each with exactly ncol columns (blank lines
+    skipped; CR LF is whitespace): split(columns) -> (type, numeric columns) per row."""
     types, num = [], []
     with open(path) as f:
         for lineno, line in enumerate(f, 1):
@@ -134,8 +134,16 @@ def read_kitti_file(path, seq_idx, with_score):
                 continue
             if len(p) != ncol:
                 raise ValueError(f"{path}:{lineno}: expected {ncol} columns, got {len(p)}")
-            types.append(p[2])
-            num.append(p[0:2] + p[3:])
+            t, n = split(p)
+            types.append(t)
+            num.append(n)
+    return types, num
+
+
+def read_kitti_file(path, seq_idx, with_score):
+    """Read a label_02 file (17 columns) or a result file (18 columns, with score)."""
+    ncol = 18 if with_score else 17
+    types, num = _read_rows(path, ncol, lambda p: (p[2], p[0:2] + p[3:]))
     return _boxes_from_columns(seq_idx, types, np.array(num, dtype=float).reshape(len(types), ncol - 1))
 
 
@@ -244,16 +252,7 @@ def read_object_file(path, idx, with_score):
     """A label_2 file (15 columns) or an object result file (16 columns, with score) as the boxes of
     'sequence' idx, frame 0 (one frame a file). CR LF is whitespace here."""
     ncol = 16 if with_score else 15
-    types, num = [], []
-    with open(path) as f:
-        for lineno, line in enumerate(f, 1):
-            p = line.split()
-            if not p:
-                continue
-            if len(p) != ncol:
-                raise ValueError(f"{path}:{lineno}: expected {ncol} columns, got {len(p)}")
-            types.append(p[0])
-            num.append([0, -1] + p[1:])
+    types, num = _read_rows(path, ncol, lambda p: (p[0], [0, -1] + p[1:]))
     return _boxes_from_columns(idx, types, np.array(num, dtype=float).reshape(len(types), ncol + 1))
 
 
