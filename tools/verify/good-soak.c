@@ -214,7 +214,8 @@ int main(int argc, char **argv)
 
     cli_set_prog("good-soak");
     if (cli_std_flags(argc, argv, usage)) return CLI_EXIT_OK;
-    fuse_cli_init(&opt, argc, argv);
+    if ((i = fuse_cli_init(&opt, argc, argv)) != 0) return i;
+    if ((i = fuse_cli_config(&opt, argc, argv)) != 0) return i; /* --config FILE, as its usage says */
     opt.cfg.clock_us = tool_clock_us;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
