@@ -152,6 +152,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(ladder_cv_pytest PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
   add_test(NAME eval_velocity_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/test_eval_velocity.py)
   set_tests_properties(eval_velocity_pytest PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+  add_test(NAME track_eval_pytest COMMAND ${GOOD_PYTHON} -m pytest -q ${PROJECT_SOURCE_DIR}/tests/test_track_eval.py)
+  set_tests_properties(track_eval_pytest PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
   if(NOT GOOD_SANITIZE)
     add_test(NAME kitti_fusion_vs_baseline
              COMMAND ${GOOD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_kitti_fusion.py $<TARGET_FILE:good-kitti>

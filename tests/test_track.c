@@ -887,6 +887,24 @@ static void test_track_rescore_and_mean_size(void **state)
     const float len[3] = {0.8f, 1.0f, 0.6f};
     int f;
     (void)state;
+    /* the defaults: a pedestrian's first detection is tentative (min_hits 2): emitted, without an id, at 0.8
+     * of its score; the second one confirms the track, and its score is raised to the track's mean */
+    assert_int_equal(good_track_init(&g_st, &g_cfg), GOOD_OK);
+    for (f = 0; f < 2; f++) {
+        o = obj(5.0f + 0.1f * (float)f, 0.0f, 0.0f, GOOD_CLASS_PEDESTRIAN, f == 0 ? 0.9f : 0.5f);
+        assert_int_equal(step((int64_t)f * 100000, &o, 1, NULL, &n, &s), GOOD_OK);
+        assert_int_equal(n, 1);
+        if (f == 0) {
+            assert_int_equal(g_out[0].track_id, 0);
+            good_assert_near_d(g_out[0].box.score, 0.8 * 0.9, 1e-6);
+        } else {
+            assert_true(g_out[0].track_id != 0);
+            good_assert_near_d(g_out[0].box.score, 0.7, 1e-6); /* max(0.5, mean(0.9, 0.5)) */
+        }
+    }
+    /* the hand-computed cases below: a track confirmed at its first detection, unscaled */
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].min_hits = 1;
+    cfg.cls[GOOD_CLASS_PEDESTRIAN].tentative_score_scale = 1.0f;
     cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_w = 1.0f;
     cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_mode = GOOD_TRACK_RESCORE_RAISE;
     cfg.cls[GOOD_CLASS_PEDESTRIAN].rescore_hits = 1;

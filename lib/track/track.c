@@ -60,11 +60,21 @@ good_status_t good_track_config_default_checked(good_track_config_t *cfg, size_t
     cfg->cls[GOOD_CLASS_CYCLIST].p0_vel_m2s2 = 100.0f;
     cfg->cls[GOOD_CLASS_CAR].tentative_score_scale = 1.0f; /* < 1 cost Car AP (-0.06 at 0.5) */
     cfg->cls[GOOD_CLASS_CAR].confirm_score = 0.9f; /* dev sequences: Car HOTA 74.71 -> 75.98 (IDSW 105 -> 184) */
-    cfg->cls[GOOD_CLASS_PEDESTRIAN].tentative_score_scale = 1.0f; /* min_hits 1: never tentative */
+    /* Car max_age stays AB3DMOT's 2: longer raises Car HOTA (folds by pooled HOTA, crossval_hota.py --family
+     * track-hota-car: 15 in 10 of 11, held out 76.07 -> 77.81) but worsens the velocities the consumer gets
+     * (eval_velocity.py, Car p95 3.24 -> 3.63 m/s at 15, 3.49 at 10): an option (docs/stages/track.md) */
+    /* a pedestrian's first detection (tentative under min_hits 2) at 0.8 of its score: a one-frame blip ranks
+     * lower (crossval.py --objective ped, reference --no-track: 9 of 11 folds, 0.7 and 0.7 + rescore_hits 3 the
+     * others; held out 3D moderate +0.99 over no tracker, every cell up) */
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].tentative_score_scale = 0.8f;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].assign = GOOD_TRACK_GREEDY;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].threshold = -0.4f;
-    cfg->cls[GOOD_CLASS_PEDESTRIAN].min_hits = 1;
-    cfg->cls[GOOD_CLASS_PEDESTRIAN].max_age = 4;
+    /* an id from the second detection on, kept 6 missed frames (AB3DMOT: 1 and 4). The birth rule withholds
+     * only the id since issue 14 (the box is emitted), so min_hits is a HOTA choice: folds by pooled Pedestrian
+     * HOTA (crossval_hota.py --family track-hota-ped), 6 of 11 (the others 3 / 6, 2 / 6 / -0.6, 2 / 6 / -0.8),
+     * held out 40.55 -> 42.24, in-sample 43.18; worst sequence 0004 (64 labelled pedestrians) -4.37 */
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].min_hits = 2;
+    cfg->cls[GOOD_CLASS_PEDESTRIAN].max_age = 6;
     cfg->cls[GOOD_CLASS_PEDESTRIAN].gate_m = 5.0f;
     /* temporal re-scoring: a weak frame of a track is raised to the track's mean score (crossval.py --family
      * track-rescore-ped --objective ped; docs/stages/track.md): held out over no tracker every cell up, 3D

@@ -42,8 +42,9 @@ def seqs_of(root):
     return out
 
 
-def evaluate(root, trackers, seqs=None):
-    """trackers: {name: dir}; returns {name: {seq|'COMBINED_SEQ': {cls: {HOTA, MOTA, IDSW, ...}}}}."""
+def evaluate(root, trackers, seqs=None, raw=False):
+    """trackers: {name: dir}; returns {name: {seq|'COMBINED_SEQ': {cls: {HOTA, MOTA, IDSW, ...}}}}; with raw,
+    each entry also holds TrackEval's own HOTA result ("hota_raw"), for pooled_hota over any set of sequences."""
     allseq = seqs_of(root)
     if seqs:
         allseq = [s for s in allseq if s[0] in seqs]
@@ -94,7 +95,18 @@ def evaluate(root, trackers, seqs=None):
                     "IDF1": 100.0 * float(m["Identity"]["IDF1"]),
                     "n_gt": int(m["CLEAR"]["CLR_TP"] + m["CLEAR"]["CLR_FN"]),
                 }
+                if raw:
+                    out[name][seq][cls]["hota_raw"] = m["HOTA"]
     return out
+
+
+def pooled_hota(res_name, seqs, cls):
+    """HOTA of the sequences seqs pooled as TrackEval pools them (COMBINED_SEQ), from evaluate(raw=True)'s
+    entries of one tracker."""
+    per = {s: res_name[s][cls]["hota_raw"] for s in seqs if cls in res_name.get(s, {})}
+    if not per:
+        return None
+    return 100.0 * float(np.mean(trackeval.metrics.HOTA().combine_sequences(per)["HOTA"]))
 
 
 def table(res, names):
