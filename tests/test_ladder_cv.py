@@ -109,3 +109,17 @@ def test_seq_stats():
     r["per_seq"]["c"]["Car"]["3d"]["easy"]["ap"] = 69.0  # easy below, moderate equal: any, not Car
     assert cv.seq_stats(base, r, SEQS, ["Car"])[2:] == (1, 2)
     assert cv.objective(r, ["a", "b"], ["Car", "Pedestrian"]) == (52.0 + 59.0) / 2  # no Pedestrian: not counted
+
+
+def test_choose_cheapest_takes_the_cheapest_within_the_tolerance():
+    seqs = ["s1", "s2", "s3"]
+    val = {"ref": {"s1": 10, "s2": 10, "s3": 10}, "fast": {"s1": 9.9, "s2": 9.9, "s3": 5.0},
+           "mid": {"s1": 10, "s2": 10, "s3": 9.95}}
+    cost = {"ref": 100, "fast": 10, "mid": 50}
+    score = mean_score(val)
+    pick = cv.choose_cheapest(["ref", "fast", "mid"], seqs, score, lambda n, t: cost[n], 0.2)
+    # s3 held out: "fast" is 0.1 below on s1 + s2, within 0.2: the cheapest; s1 / s2 held out: "fast" is
+    # 2.55 below (s3 counts), "mid" within: the next cheapest
+    assert pick == {"s1": "mid", "s2": "mid", "s3": "fast"}
+    # tolerance 0: only what is at least the reference's; the reference itself always qualifies
+    assert cv.choose_cheapest(["ref", "fast"], seqs, score, lambda n, t: cost[n], 0.0) == {s: "ref" for s in seqs}

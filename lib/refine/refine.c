@@ -44,7 +44,11 @@ good_status_t good_refine_config_default_checked(good_refine_config_t *cfg, size
     cfg->bound_size_rel = 0.25f;
     cfg->bound_yaw_rad = 0.3f;
     cfg->step_rel = 0.25f;
-    cfg->xtol_rel = 1e-3f;
+    /* BOBYQA stops at a trust radius of xtol_rel x the initial step: 0.1 x 0.25 of the bounds (2.5 cm in x, y
+     * with 1 m bounds). NLopt's usual 1e-3 asks for 0.25 mm and spends half of the fuser's instructions on it
+     * (0001: 3.21 G -> 1.52 G in good_fuser_step). crossval.py --family refine-xtol --cheapest-within 0.2
+     * --select pooled: 0.1 in 10 of 11 folds (PointRCNN); pooled AP within 0.11 of 1e-3 (docs/stages/refine.md) */
+    cfg->xtol_rel = 0.1f;
     cfg->maxeval = 50;
     cfg->var_mask = GOOD_REFINE_VAR_ALL;
     cfg->w_near = 0.1f;

@@ -268,6 +268,9 @@ int main(int argc, char **argv)
      * not carry over to these score scales; off by default here, as for Point-GNN (--kod turns it on,
      * --kod-thr CLASS=T sets the thresholds; docs/NUSCENES.md gives the measured rungs) */
     opt.cfg.enable_kod = false;
+    if ((i = fuse_cli_config(&opt, argc, argv)) != 0) { /* --config FILE, as the usage says: over the above */
+        return i;
+    }
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -304,6 +307,13 @@ int main(int argc, char **argv)
             return 2;
         }
 #undef ARG
+    }
+    if (fuse_cli_check(&opt) != 0) {
+        return CLI_EXIT_USAGE;
+    }
+    if (opt.print_config) { /* the effective configuration (good-nusc's defaults included): nothing is run */
+        fuse_cli_print_config(&opt, stdout, "good-nusc", opt.print_config > 1);
+        return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
     }
     if (!pack || !det3d || !camdet || !out_path) {
         fprintf(stderr, "good-nusc: --pack, --det3d, --cam-det and --out are required\n");

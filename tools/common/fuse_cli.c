@@ -74,6 +74,7 @@ static const flag_key_t k_flags[] = {
     {"--gate-rel", "fuser.match.gate_rel", NULL},
     {"--gate-iou", "fuser.match.gate_iou", NULL},
     {"--maxeval", "fuser.refine.maxeval", NULL},
+    {"--xtol-rel", "fuser.refine.xtol_rel", NULL},
     {"--max-refine", "fuser.max_refine", NULL},
     {"--kod-min-height", "fuser.kod_min_height_px", NULL},
     {"--kod-max-occlusion", "fuser.kod_max_occlusion", NULL},
@@ -113,7 +114,7 @@ void fuse_cli_usage(FILE *f)
           "  --multicam best|both          (a box matched in several cameras: the most confident one's pair, or\n"
           "                                every pair used, the highest 2D score; default best)\n"
           "  --match-norm class|paper      (default class: eq. 3-7 within each class; paper: over every box)\n"
-          "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --max-refine N  --vars MASK\n"
+          "  extensions: --alpha A  --gate-rel R  --gate-iou I  --maxeval N  --xtol-rel X  --max-refine N  --vars MASK\n"
           "              --score-fuse lidar|noisy-or|mean|boost  --score-boost B\n"
           "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
           "              --kod-max-occlusion SHARE\n"

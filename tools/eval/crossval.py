@@ -99,6 +99,10 @@ FAMILIES["joint-pointgnn"] = [(n, a + _HELD + ["--bound-xy", "1", "--bound-yaw",
     [("nor", ["--score-fuse", "noisy-or"]), ("b0.75", ["--score-fuse", "boost", "--score-boost", "0.75"]),
      ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
      ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])])]
+# refine's stopping rule (BOBYQA's final trust radius = xtol_rel x the initial one), for
+# --cheapest-within: the paper's NLopt default 1e-3 first (the reference), then coarser ones
+FAMILIES["refine-xtol"] = [("xtol-0.001", ["--xtol-rel", "0.001"])] + \
+    [(f"xtol-{x}", ["--xtol-rel", x]) for x in ("0.01", "0.03", "0.1", "0.2", "0.3")]
 FAMILIES["w-ratio"] = [("default", []), ("w-ratio-0", ["--w-ratio", "0"]), ("w-ratio-0.6", ["--w-ratio", "0.6"]),
                        ("w-ratio-2.4", ["--w-ratio", "2.4"]), ("ratio-tol-0.1", ["--ratio-tol", "0.1"])]
 FAMILIES["bounds"] = [("default", []),
@@ -226,6 +230,29 @@ def run_candidate(a, det, name, extra, seqs, objects=False):
     return d
 
 
+def stat_sum(folder, seqs, key):
+    """The sum over seqs of good-kitti's --stats value KEY (refine_evals: the BOBYQA evaluations)."""
+    total = 0.0
+    for s in seqs:
+        for line in open(os.path.join(folder, s + ".stats")):
+            p = line.split()
+            if len(p) == 2 and p[0] == key:
+                total += float(p[1])
+    return total
+
+
+def choose_cheapest(cands, seqs, score, cost, tol):
+    """Leave-one-sequence-out for a speed setting: for each held-out sequence, the candidate of cands with
+    the lowest cost(candidate, training sequences) among those whose score(candidate, training sequences) is
+    at least cands[0]'s (the reference) minus tol; the reference itself always qualifies."""
+    out = {}
+    for s in seqs:
+        train = [t for t in seqs if t != s]
+        ok = [c for c in cands if c == cands[0] or score(c, train) >= score(cands[0], train) - tol]
+        out[s] = min(ok, key=lambda c: (cost(c, train), cands.index(c)))
+    return out
+
+
 def write_outputs(text, md_path, json_path, numbers):
     """Print the Markdown; also write it to md_path and the numbers to json_path where given."""
     print(text)
@@ -329,6 +356,11 @@ def main(argv=None):
                    help="choose by the objective alone; by default a candidate other than the family's first (its "
                         "reference) competes only where it beats the reference on every leave-one-more-out subset "
                         "of the fold's training sequences (the gain may not rest on one sequence)")
+    p.add_argument("--cheapest-within", type=float, metavar="TOL",
+                   help="a speed setting: per fold the candidate with the fewest --cost on the training "
+                        "sequences among those whose objective is at least the reference's (the family's first) "
+                        "minus TOL (AP points, summed over the objective classes); no stability rule")
+    p.add_argument("--cost", default="refine_evals", help="the --stats key --cheapest-within minimises")
     p.add_argument("--work", default="/tmp/good-crossval")
     p.add_argument("--md", help="also write the Markdown to this file")
     p.add_argument("--json", help="write the numbers to this file")
@@ -374,7 +406,13 @@ def main(argv=None):
             r = ke.evaluate(a.root, res[name][0], seqs=train, classes=obj_classes)
             return sum(ap(r, c) or 0.0 for c in obj_classes)
 
-        for s, best in choose([n for n, _ in cands], seqs, score, stable=a.stable).items():  # s held out
+        names = [n for n, _ in cands]
+        if a.cheapest_within is not None:
+            picked = choose_cheapest(names, seqs, score, lambda n, tr: stat_sum(res[n][0], tr, a.cost),
+                                     a.cheapest_within)
+        else:
+            picked = choose(names, seqs, score, stable=a.stable)
+        for s, best in picked.items():  # s held out
             chosen[s] = best
             picks[s] = res[best][0]
         cv_dir = assemble(os.path.join(a.work, det, f"cv-{fam}-{a.select}"), picks, seqs)
@@ -383,9 +421,15 @@ def main(argv=None):
                [("**cross-validated**", cv, "held-out")]
         lines.append(f"### {det} + rrc: family `{fam}`, leave-one-sequence-out ({len(seqs)} folds)\n")
         how = "mean per-sequence" if a.select == "per-seq" else "pooled"
+        if a.cheapest_within is not None:
+            how = (f"the fewest `{a.cost}` among the candidates within {a.cheapest_within} of the reference "
+                   f"`{names[0]}` on the {how}")
         lines.append(f"Objective: {how} moderate 3D AP of {' + '.join(obj_classes)} on the {len(seqs) - 1} training "
                      f"sequences of each fold. Chosen per fold: " +
                      ", ".join(f"{s}: `{chosen[s]}`" for s in seqs) + ".\n")
+        if a.cheapest_within is not None:
+            lines.append(f"`{a.cost}` over the {len(seqs)} sequences: " +
+                         ", ".join(f"`{n}` {stat_sum(res[n][0], seqs, a.cost):.0f}" for n in names) + ".\n")
         n_kinds = len(set(chosen.values()))
         if n_kinds > 1:
             lines.append(f"The folds chose {n_kinds} different settings: the cross-validated pooled cells are "

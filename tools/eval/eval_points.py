@@ -99,8 +99,11 @@ def run(good_kitti, root, seq, det3d, out_dir, flags):
     with open(os.path.join(out_dir, f"{seq}.stats")) as f:
         for line in f:
             p = line.split()
-            if len(p) == 2:
-                stats[p[0]] = float(p[1])
+            if len(p) == 2:  # "key value"; a word value (frames_from seqmap) stays a string
+                try:
+                    stats[p[0]] = float(p[1])
+                except ValueError:
+                    stats[p[0]] = p[1]
     return stats
 
 
