@@ -47,7 +47,7 @@ typedef struct good_refine_config {
     float bound_size_rel; /**< |dl/l|, |dw/w|, |dh/h| <= this, in (0, 0.9]; default 0.25 */
     float bound_yaw_rad;  /**< |dyaw| <= this (rad), in (0, pi]; default 0.3 */
     float step_rel;       /**< BOBYQA's initial step as a fraction of each bound, (0, 1]; default 0.25 */
-    float xtol_rel;       /**< stop when the trust radius is below this x the initial step, [0, 1); default 0.1 */
+    float xtol_rel;       /**< stop at a trust radius of this x the initial step, [0, 1); default 1e-3 */
     uint16_t maxeval;     /**< objective evaluations per box, 2n+2..5000; default 50 */
     uint8_t var_mask;     /**< GOOD_REFINE_* bits of the refined variables, at least 2; default all */
     float w_near;         /**< near plane for the projection (m), > 0; default 0.1 */

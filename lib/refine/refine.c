@@ -44,11 +44,11 @@ good_status_t good_refine_config_default_checked(good_refine_config_t *cfg, size
     cfg->bound_size_rel = 0.25f;
     cfg->bound_yaw_rad = 0.3f;
     cfg->step_rel = 0.25f;
-    /* BOBYQA stops at a trust radius of xtol_rel x the initial step: 0.1 x 0.25 of the bounds (2.5 cm in x, y
-     * with 1 m bounds). NLopt's usual 1e-3 asks for 0.25 mm and spends half of the fuser's instructions on it
-     * (0001: 3.21 G -> 1.52 G in good_fuser_step). crossval.py --family refine-xtol --cheapest-within 0.2
-     * --select pooled: 0.1 in 10 of 11 folds (PointRCNN); pooled AP within 0.11 of 1e-3 (docs/stages/refine.md) */
-    cfg->xtol_rel = 0.1f;
+    /* BOBYQA stops at a trust radius of xtol_rel x the initial step (0.25 mm in x, y with 1 m bounds). 0.1
+     * (2.5 cm) halves the fuser's instructions at the same pooled AP (docs/stages/refine.md), but with it the
+     * folds of the fusion defaults (crossval.py --family joint-all-pointrcnn) no longer agree: 4 settings,
+     * held out Car 90.68 -> 90.51, Pedestrian 43.04 -> 41.47. A speed option (--xtol-rel), not the default */
+    cfg->xtol_rel = 1e-3f;
     cfg->maxeval = 50;
     cfg->var_mask = GOOD_REFINE_VAR_ALL;
     cfg->w_near = 0.1f;
