@@ -506,12 +506,8 @@ int main(int argc, char **argv)
         else return cli_unknown(a);
 #undef ARG
     }
-    if (fuse_cli_check(&opt) != 0) {
-        return CLI_EXIT_USAGE;
-    }
-    if (opt.print_config) { /* the effective configuration: nothing is read or run */
-        fuse_cli_print_config(&opt, stdout, "good-kitti", opt.print_config > 1);
-        return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    if ((i = fuse_cli_done(&opt, "good-kitti")) >= 0) {
+        return i;
     }
     stats_path = opt.stats_path;
     objects_path = opt.objects_path;

@@ -308,12 +308,8 @@ int main(int argc, char **argv)
         }
 #undef ARG
     }
-    if (fuse_cli_check(&opt) != 0) {
-        return CLI_EXIT_USAGE;
-    }
-    if (opt.print_config) { /* the effective configuration (good-nusc's defaults included): nothing is run */
-        fuse_cli_print_config(&opt, stdout, "good-nusc", opt.print_config > 1);
-        return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    if ((i = fuse_cli_done(&opt, "good-nusc")) >= 0) { /* --print-config: good-nusc's defaults included */
+        return i;
     }
     if (!pack || !det3d || !camdet || !out_path) {
         fprintf(stderr, "good-nusc: --pack, --det3d, --cam-det and --out are required\n");

@@ -359,12 +359,8 @@ int main(int argc, char **argv)
 #undef ARG
     }
     quiet = r->opt.quiet;
-    if (fuse_cli_check(&r->opt) != 0) {
-        return CLI_EXIT_USAGE;
-    }
-    if (r->opt.print_config) { /* the effective configuration: nothing is read or run */
-        fuse_cli_print_config(&r->opt, stdout, "good-replay", r->opt.print_config > 1);
-        return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    if ((i = fuse_cli_done(&r->opt, "good-replay")) >= 0) {
+        return i;
     }
     if (in_path == NULL || out_path == NULL) {
         fprintf(stderr, "good-replay: needs IN.lcmlog and OUT.lcmlog (see --help)\n");

@@ -429,6 +429,18 @@ int fuse_cli_check(fuse_cli_t *o)
     return 0;
 }
 
+int fuse_cli_done(fuse_cli_t *o, const char *prog)
+{
+    if (fuse_cli_check(o) != 0) {
+        return CLI_EXIT_USAGE;
+    }
+    if (o->print_config) { /* the effective configuration: nothing is read or run */
+        fuse_cli_print_config(o, stdout, prog, o->print_config > 1);
+        return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    }
+    return -1;
+}
+
 static void emit_line(void *ctx, const char *line)
 {
     FILE *f = (FILE *)ctx;

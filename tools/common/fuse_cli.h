@@ -71,6 +71,10 @@ int fuse_cli_check(fuse_cli_t *o);
 /* The effective configuration in the file format (doc: the markdown table of docs/CONFIG.md). */
 void fuse_cli_print_config(fuse_cli_t *o, FILE *f, const char *prog, int doc);
 
+/* After the flags, in every fusion tool: fuse_cli_check, then --print-config [--doc] (printed on stdout,
+ * nothing run). -1: go on; else the exit code to return (CLI_EXIT_USAGE, CLI_EXIT_OK, CLI_EXIT_RUNTIME). */
+int fuse_cli_done(fuse_cli_t *o, const char *prog);
+
 /* The shared part of the usage text. */
 void fuse_cli_usage(FILE *f);
 

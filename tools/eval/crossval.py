@@ -100,7 +100,7 @@ FAMILIES["joint-pointgnn"] = [(n, a + _HELD + ["--bound-xy", "1", "--bound-yaw",
      ("b0.9", ["--score-fuse", "boost", "--score-boost", "0.9"]),
      ("b0.95", ["--score-fuse", "boost", "--score-boost", "0.95"])])]
 # refine's stopping rule (BOBYQA's final trust radius = xtol_rel x the initial one), for
-# --cheapest-within: the paper's NLopt default 1e-3 first (the reference), then coarser ones
+# --cheapest-within: the default 1e-3 (NLopt's usual value) first, the reference, then coarser ones
 FAMILIES["refine-xtol"] = [("xtol-0.001", ["--xtol-rel", "0.001"])] + \
     [(f"xtol-{x}", ["--xtol-rel", x]) for x in ("0.01", "0.03", "0.1", "0.2", "0.3")]
 FAMILIES["w-ratio"] = [("default", []), ("w-ratio-0", ["--w-ratio", "0"]), ("w-ratio-0.6", ["--w-ratio", "0.6"]),
@@ -230,15 +230,23 @@ def run_candidate(a, det, name, extra, seqs, objects=False):
     return d
 
 
+def read_stats(path):
+    """good-kitti's --stats file: {key: value} of its "key value" lines, a number as a float, a word
+    (frames_from seqmap) as it is."""
+    out = {}
+    for line in open(path):
+        p = line.split()
+        if len(p) == 2:
+            try:
+                out[p[0]] = float(p[1])
+            except ValueError:
+                out[p[0]] = p[1]
+    return out
+
+
 def stat_sum(folder, seqs, key):
     """The sum over seqs of good-kitti's --stats value KEY (refine_evals: the BOBYQA evaluations)."""
-    total = 0.0
-    for s in seqs:
-        for line in open(os.path.join(folder, s + ".stats")):
-            p = line.split()
-            if len(p) == 2 and p[0] == key:
-                total += float(p[1])
-    return total
+    return sum(read_stats(os.path.join(folder, s + ".stats")).get(key, 0.0) for s in seqs)
 
 
 def choose_cheapest(cands, seqs, score, cost, tol):
@@ -279,6 +287,11 @@ def objective(res, seqs, classes):
         if vals:
             total += sum(vals) / len(vals)
     return total
+
+
+def parse_candidates(text):
+    """--candidates 'name=ARGS|name=ARGS' -> [(name, [args...])] (ARGS: good-kitti arguments)."""
+    return [(name.strip(), args.split()) for name, _, args in (item.partition("=") for item in text.split("|"))]
 
 
 def stable_over(c, ref, train, score):
@@ -375,11 +388,7 @@ def main(argv=None):
             p.error(f"unknown family '{f}' (known: {', '.join(FAMILIES)})")
         fams.append((f, FAMILIES[f]))
     if a.candidates:
-        own = []
-        for item in a.candidates.split("|"):
-            name, _, args = item.partition("=")
-            own.append((name.strip(), args.split()))
-        fams.append(("candidates", own))
+        fams.append(("candidates", parse_candidates(a.candidates)))
     if not fams:
         p.error("give at least one --family or --candidates")
 

@@ -82,7 +82,7 @@ def main(argv=None):
     p.add_argument("--md")
     a = p.parse_args(argv)
     if a.candidates:
-        cands = [(n.strip(), x.split()) for n, _, x in (item.partition("=") for item in a.candidates.split("|"))]
+        cands = cv.parse_candidates(a.candidates)
         fam = "candidates"
     elif a.family:
         cands, fam = FAMILIES[a.family], a.family
@@ -114,8 +114,8 @@ def main(argv=None):
                          seqs)
     held = kte.evaluate(a.root, {"held-out": cv_dir})
     res["held-out"] = held["held-out"]
-    ap_cv = ke.evaluate(a.root, cv_dir, seqs=seqs, classes=list(cv.CLASSES), per_seq=True)
-    ap_nt = ke.evaluate(a.root, dirs["no-track"], seqs=seqs, classes=list(cv.CLASSES), per_seq=True)
+    ap_cv = ke.evaluate(a.root, cv_dir, seqs=seqs, classes=list(cv.CLASSES))  # pooled only
+    ap_nt = ke.evaluate(a.root, dirs["no-track"], seqs=seqs, classes=list(cv.CLASSES))
     ref = cands[0][0]
     lines = [f"### {det} + rrc: family `{fam}` by {a.cls} HOTA, leave-one-sequence-out ({len(seqs)} folds)\n",
              f"Objective: {'pooled' if a.select == 'pooled' else 'mean per-sequence'} {a.cls} HOTA over a fold's training sequences with {a.cls} ground "

@@ -33,6 +33,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import crossval  # noqa: E402
 import kitti_eval  # noqa: E402
 import shared_data  # noqa: E402
 
@@ -95,16 +96,7 @@ def run(good_kitti, root, seq, det3d, out_dir, flags):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(" ".join(cmd) + "\n" + r.stderr)
-    stats = {}
-    with open(os.path.join(out_dir, f"{seq}.stats")) as f:
-        for line in f:
-            p = line.split()
-            if len(p) == 2:  # "key value"; a word value (frames_from seqmap) stays a string
-                try:
-                    stats[p[0]] = float(p[1])
-                except ValueError:
-                    stats[p[0]] = p[1]
-    return stats
+    return crossval.read_stats(os.path.join(out_dir, f"{seq}.stats"))
 
 
 def centre_recall(cd, dist):

@@ -247,6 +247,9 @@ int main(int argc, char **argv)
         else return cli_unknown(a);
 #undef ARG
     }
+    if ((i = fuse_cli_done(&opt, "good-soak")) >= 0) { /* --print-config, as its usage says */
+        return i;
+    }
     if (root == NULL || (fault != 0 && passes < 2)) {
         fprintf(stderr, "good-soak: %s\n", root == NULL ? "--root DIR is required" : "--fault needs --passes 2 or more");
         return CLI_EXIT_USAGE;
