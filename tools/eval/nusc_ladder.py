@@ -20,6 +20,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import nusc_eval  # noqa: E402
+from crossval import read_stats  # noqa: E402
 
 # name -> good-nusc switches (good-nusc's defaults: match mutual, refine with the KITTI gates, KoD off,
 # add on (adds nothing without points), tracker on in the global frame)
@@ -61,15 +62,7 @@ def run(exe, pack, det, args, out):
     t0 = time.time()
     subprocess.run(cmd, check=True)
     dt = time.time() - t0
-    st = {}
-    for line in open(stats):
-        p = line.split()
-        if len(p) == 2:
-            try:
-                st[p[0]] = float(p[1])
-            except ValueError:
-                pass
-    return st, dt, ' '.join(cmd[1:])
+    return read_stats(stats), dt, ' '.join(cmd[1:])
 
 
 def main():
