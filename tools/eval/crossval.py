@@ -103,6 +103,11 @@ FAMILIES["joint-pointgnn"] = [(n, a + _HELD + ["--bound-xy", "1", "--bound-yaw",
 # --cheapest-within: the default 1e-3 (NLopt's usual value) first, the reference, then coarser ones
 FAMILIES["refine-xtol"] = [("xtol-0.001", ["--xtol-rel", "0.001"])] + \
     [(f"xtol-{x}", ["--xtol-rel", x]) for x in ("0.01", "0.03", "0.1", "0.2", "0.3")]
+# refine's variables (var_mask bits x 1, y 2, z 4, l 8, w 16, h 32, yaw 64): all 7 (the paper's) first, the
+# reference; fewer variables make BOBYQA's own work per evaluation smaller (its model has 2n+1 points)
+FAMILIES["refine-vars"] = [("all-7", ["--vars", "127"]), ("no-h", ["--vars", "95"]), ("no-size", ["--vars", "71"]),
+                           ("no-yaw", ["--vars", "63"]), ("xy-l-w-yaw", ["--vars", "91"]),
+                           ("xy-yaw", ["--vars", "67"])]
 FAMILIES["w-ratio"] = [("default", []), ("w-ratio-0", ["--w-ratio", "0"]), ("w-ratio-0.6", ["--w-ratio", "0.6"]),
                        ("w-ratio-2.4", ["--w-ratio", "2.4"]), ("ratio-tol-0.1", ["--ratio-tol", "0.1"])]
 FAMILIES["bounds"] = [("default", []),
