@@ -142,6 +142,59 @@ def scene_text():
     return ("\n".join(lines) + "\n").encode()
 
 
+def oxts_cases(exe, d, src):
+    """good-kitti --oxts on the bundled sequence with a made-up oxts file (the KITTI trees here have none): with
+    --oxts auto a pose per frame in --stats and --poses-out (the IMU moving 1e-5 degrees of longitude per
+    frame: 0.73 m at 49 degrees north, so every step is 0.73 m long), a short file (the rest in the sensor frame, said), a
+    missing one (exit 1), a calibration without Tr_imu_to_velo (exit 1); the default (none) and --oxts auto
+    without an oxts file: 0 poses."""
+    root = kitti_tree(d, src, "oxts_root")
+    os.makedirs(os.path.join(root, "training", "oxts"))
+    oxts = os.path.join(root, "training", "oxts", "0001.txt")
+    with open(oxts, "w") as f:
+        for i in range(200):
+            f.write(f"49.011 {8.4233 + i * 1e-5:.9f} 112.9 0.02 -0.01 1.2" + " 0" * 24 + "\n")
+    base = [exe, "--root", root, "--seq", "0001", "--det3d", "pointrcnn", "--det2d", "rrc", "--out",
+            os.path.join(d, "ox.txt"), "--stats", os.path.join(d, "ox.stats")]
+
+    def poses(extra):
+        rc, _, err = run(base + extra)
+        st = open(os.path.join(d, "ox.stats")).read() if rc == 0 else ""
+        m, fr = re.search(r"^poses (\d+)", st, re.M), re.search(r"^frames (\d+)", st, re.M)
+        return rc, err, int(m.group(1)) if m else None, int(fr.group(1)) if fr else None
+
+    pf = os.path.join(d, "ox.poses")
+    rc, err, n, _ = poses([])
+    check("good-kitti", rc == 0 and n == 0, f"oxts present, no --oxts (default none): exit {rc}, poses {n}", err)
+    rc, err, n, frames = poses(["--oxts", "auto", "--poses-out", pf])
+    steps = []
+    if rc == 0:
+        t = [[float(x) for x in ln.split()[10:13]] for ln in open(pf)]
+        steps = [((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2 + (b[2] - a[2]) ** 2) ** 0.5 for a, b in zip(t, t[1:])]
+    check("good-kitti", rc == 0 and n == frames and frames == 150 and len(steps) == 149 and
+          all(abs(x - 0.7297) < 0.002 for x in steps), f"--oxts auto: exit {rc}, poses {n} of {frames} frames, "
+          f"steps {min(steps) if steps else None}..{max(steps) if steps else None} m (0.7297 expected)", err)
+    short = os.path.join(d, "oxts_short.txt")
+    with open(short, "w") as f:
+        f.writelines(open(oxts).readlines()[:10] + ["49.011 8.4 112\n"])
+    rc, err, n, _ = poses(["--oxts", short])
+    check("good-kitti", rc == 0 and n == 10 and short in err and "sensor frame" in err,
+          f"a short oxts file: exit {rc}, poses {n} (10 expected), the file and the fallback named on stderr", err)
+    rc, _, err = run(base + ["--oxts", os.path.join(d, "no_such_oxts.txt")])
+    check("good-kitti", rc == 1 and "no_such_oxts.txt" in err, f"a missing --oxts file: exit {rc}, expected 1 and "
+          "the file named", err)
+    calib = os.path.join(root, "training", "calib", "0001.txt")
+    lines = open(calib).read().splitlines(True)
+    with open(calib, "w") as f:
+        f.writelines(ln for ln in lines if not ln.startswith("Tr_imu"))
+    rc, _, err = run(base + ["--oxts", "auto"])
+    check("good-kitti", rc == 1 and "Tr_imu_to_velo" in err and "0001.txt" in err,
+          f"oxts without Tr_imu_to_velo in the calibration: exit {rc}, expected 1 and the key named", err)
+    os.remove(oxts)
+    rc, err, n, _ = poses(["--oxts", "auto"])
+    check("good-kitti", rc == 0 and n == 0, f"--oxts auto without an oxts file: exit {rc}, poses {n}", err)
+
+
 def main():
     bin_dir, src = sys.argv[1], sys.argv[2]
     data = sys.argv[3] if len(sys.argv) > 3 else None
@@ -264,6 +317,8 @@ def main():
                               ("good-soak", ["--root", root, "--seqs", "0001", "--passes", "2"])):
                 if tool in t:
                     bad_input(tool, [t[tool], *cmd], bad, what)
+        if "good-kitti" in t:
+            oxts_cases(t["good-kitti"], d, src)
         if "good-bench-track" in t:
             root = kitti_tree(d, src, "track_root")
             res = b"0 1 Car 0 0 -1.5 100 150 300 250 1.5 1.6 4.0 2.0 1.6 15.0 -1.5 5.0\n" * 4

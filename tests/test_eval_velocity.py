@@ -90,3 +90,40 @@ def test_variance_column_and_normalised_error(tmp_path):
     err, sp, sp_ref, nees = trip[0]
     assert abs(err - 1.0) < 1e-12 and abs(sp - 5.0) < 1e-12 and abs(sp_ref - np.hypot(3.0, 3.0)) < 1e-12
     assert abs(nees - 4.0) < 1e-12
+
+
+def rz(a):
+    return np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
+
+
+def test_over_ground_with_poses(tmp_path):
+    # a parked car at (20, 3) in the first frame's LiDAR frame; the sensor drives 1 m per frame along its x and
+    # turns 0.05 rad per frame. Sensor frame: the car moves (about -10 m/s); over ground (with the poses, as
+    # good-kitti --poses-out writes them: frame R t, LiDAR(i) -> LiDAR(0)) it stands still.
+    w = np.array([20.0, 3.0, -0.9])
+    poses, lines = {}, []
+    for f in range(8):
+        R, t = rz(0.05 * f), np.array([float(f), 0.1 * f * f, 0.0])
+        poses[f] = (R, t)
+        p = R.T @ (w - t)  # the car in LiDAR(f): x fwd, y left, z up -> camera x = -y, y = -z, z = x
+        lines.append(label(f, 3, "Car", -p[1], -p[2] + 0.75, p[0]))  # bottom centre: + h / 2 = 0.75
+    path = os.path.join(tmp_path, "poses.txt")
+    with open(path, "w") as fh:
+        for f, (R, t) in poses.items():
+            fh.write(f"{f} " + " ".join(f"{v:.9g}" for v in list(R.ravel()) + list(t)) + "\n")
+        fh.write("garbage line\n")  # ignored
+    read = ev.read_poses(path)
+    assert sorted(read) == list(range(8))
+    assert np.allclose(read[5][0], poses[5][0], atol=1e-8) and np.allclose(read[5][1], poses[5][1], atol=1e-8)
+    root = write_root(tmp_path, lines)
+    rel = ev.gt_velocities(root, "0000", 2)
+    ground = ev.gt_velocities(root, "0000", 2, read)
+    assert min(np.hypot(o[3], o[4]) for objs in rel.values() for o in objs) > 8.0  # relative: moving
+    for f, objs in ground.items():
+        (cls, x, y, vx, vy), = objs
+        assert abs(vx) < 1e-6 and abs(vy) < 1e-6, (f, vx, vy)  # over ground: still
+    # a frame without a pose: no over-ground velocity where it is needed
+    del read[4]
+    part = ev.gt_velocities(root, "0000", 2, read)
+    assert 4 not in part and 2 not in part and 6 not in part and 0 in part
+    assert ev.read_poses(os.path.join(tmp_path, "none.txt")) == {}

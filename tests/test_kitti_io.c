@@ -2,6 +2,7 @@
 /* KITTI adapters: camera <-> LiDAR box conversion, calibration parsing, detection files. */
 #include "good_test.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -180,6 +181,56 @@ static void test_kitti_io_object_frames(void **state)
     assert_int_equal(kitti_object_frames("no_such_root", "all", &ids), -1); /* no calib folder */
 }
 
+/* oxts -> LiDAR poses against hand-computed ones: Tr_imu_velo = [Rz(90 deg) | d], d = (0.5, 0, -1); the IMU
+ * moves u = (1 m east, 2 m north, 0.5 m up) between frames 0 and 1, then turns 90 degrees (yaw) in place.
+ * T_i = Tr Q_i Tr^-1 with Q_i the IMU's motion in its first frame (u' = Rz(-yaw0) u): T_1 = [I | Rz90 u'],
+ * T_2 = [Rz90 | -Rz90 d + Rz90 u' + d], Rz90 (x, y, z) = (-y, x, z), -Rz90 d + d = (0.5, -0.5, 0). A short line
+ * ends the list; the line after it is not read. */
+static void test_kitti_io_oxts_poses(void **state)
+{
+    const double pi = 3.14159265358979323846, er = 6378137.0, lat0 = 49.0, lon0 = 8.4;
+    const double scale = cos(lat0 * pi / 180.0);
+    const double dlon = 1.0 / (scale * pi * er / 180.0);
+    const double dlat = 2.0 * 180.0 / (pi * er); /* first order; its error is below 1e-9 m here */
+    /* the IMU starts at yaw 0.3: its move in its own first frame is u' = Rz(-0.3) u */
+    const double c3 = cos(0.3), s3 = sin(0.3), ux = c3 * 1.0 + s3 * 2.0, uy = -s3 * 1.0 + c3 * 2.0;
+    const double want_t[3][3] = {{0, 0, 0}, {-uy, ux, 0.5}, {-uy + 0.5, ux - 0.5, 0.5}};
+    const double want_R[3][9] = {{1, 0, 0, 0, 1, 0, 0, 0, 1}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, -1, 0, 1, 0, 0, 0, 0, 1}};
+    double Tr[12], T[8][12];
+    long n, n_bad, i;
+    int k;
+    FILE *f = fopen("test_kitti_io_oxts.txt", "w");
+    (void)state;
+    assert_non_null(f);
+    fprintf(f, "%.12f %.12f 110.0 0 0 0.3 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n", lat0, lon0);
+    fprintf(f, "%.12f %.12f 110.5 0 0 0.3 1 2 3\n", lat0 + dlat, lon0 + dlon); /* extra columns ignored */
+    fprintf(f, "%.12f %.12f 110.5 0 0 %.12f\n", lat0 + dlat, lon0 + dlon, 0.3 + pi / 2.0);
+    fputs("49.0 8.4 110\n", f); /* short: ends the list */
+    fprintf(f, "%.12f %.12f 110.0 0 0 0.3\n", lat0, lon0);
+    fclose(f);
+    f = fopen("test_kitti_io_calib_imu.txt", "w");
+    assert_non_null(f);
+    fputs(k_calib, f);
+    fputs("Tr_imu_velo 0 -1 0 0.5 1 0 0 0 0 0 1 -1\n", f); /* tracking style key */
+    fclose(f);
+    assert_int_equal(kitti_read_imu_to_velo("test_kitti_io_calib_imu.txt", Tr), 0);
+    assert_int_equal(kitti_read_imu_to_velo("test_kitti_io_calib.txt", Tr), -1); /* none */
+    assert_int_equal(kitti_read_imu_to_velo("test_kitti_io_calib_imu.txt", Tr), 0);
+    n = kitti_read_oxts_poses("test_kitti_io_oxts.txt", Tr, T, 8, &n_bad);
+    assert_int_equal(n, 3);
+    assert_int_equal(n_bad, 2);
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < 3; k++) {
+            good_assert_near_d(T[i][4 * k + 3], want_t[i][k], 1e-6);
+        }
+        for (k = 0; k < 9; k++) {
+            good_assert_near_d(T[i][4 * (k / 3) + k % 3], want_R[i][k], 1e-9);
+        }
+    }
+    assert_int_equal(kitti_read_oxts_poses("test_kitti_io_oxts.txt", Tr, T, 2, &n_bad), 2); /* cap */
+    assert_int_equal(kitti_read_oxts_poses("no_such_oxts.txt", Tr, T, 8, &n_bad), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -188,6 +239,7 @@ int main(void)
         cmocka_unit_test(test_kitti_io_detection_files),
         cmocka_unit_test(test_kitti_io_object_files),
         cmocka_unit_test(test_kitti_io_object_frames),
+        cmocka_unit_test(test_kitti_io_oxts_poses),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -48,7 +48,11 @@ static void usage(FILE *f)
           "  --layout tracking|object  (default tracking). object: KITTI object frames, each independent (a fuser\n"
           "              per frame, its own calib; no tracker: --no-track implied, --track-* refused), results in\n"
           "              DIR/NNNNNN.txt (KITTI object format); --image-size: the size of the frames without\n"
-          "              training/image_2/NNNNNN.png (default 1242x375; --stats says which per frame)\n",
+          "              training/image_2/NNNNNN.png (default 1242x375; --stats says which per frame)\n"
+          "  --oxts none|auto|FILE  ego poses for the tracker (tracking layout; default none; auto: ROOT/training/\n"
+          "              oxts/SEQ.txt where it exists, with calib's Tr_imu_to_velo; the devkit's oxts-to-pose): tracks\n"
+          "              in the first frame's LiDAR frame, velocities over ground; without poses, relative to the sensor\n"
+          "  --poses-out FILE  the poses used, a line per frame: frame R (9, row-major) t (3), LiDAR(i) -> LiDAR(0)\n",
           f);
     fuse_cli_usage(f);
     can_out_usage(f);
@@ -418,6 +422,9 @@ int main(int argc, char **argv)
     const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path;
     const char *objects_path, *layout = "tracking", *frames_spec = NULL, *image_size = NULL;
     const char *seqmap = NULL; /* --seqmap FILE: the frame count (else ROOT/seqmaps/dev.seqmap, labels, ...) */
+    const char *oxts = "none", *poses_out = NULL; /* --oxts (opt in: not measured on KITTI here), --poses-out */
+    double (*poses)[12] = NULL;                   /* LiDAR(i) -> LiDAR(0), from the oxts */
+    long n_poses = 0, n_poses_bad = 0;
     static fuse_cli_t opt; /* the config lives here: the fuser keeps a pointer to it */
     static can_out_t can;  /* --can-log / --can: CAN output of the final objects */
     FILE *objects = NULL;
@@ -483,6 +490,8 @@ int main(int argc, char **argv)
         else if (layout[0] == 'o' && ARG("--image-size")) image_size = v;
         else if (layout[0] == 't' && ARG("--seq")) seq = v;
         else if (layout[0] == 't' && ARG("--seqmap")) seqmap = v;
+        else if (layout[0] == 't' && ARG("--oxts")) oxts = v;
+        else if (layout[0] == 't' && ARG("--poses-out")) poses_out = v;
         else if (ARG("--det3d")) det3d = v;
         else if (ARG("--det2d")) det2d = v;
         else if (ARG("--out")) out_path = v;
@@ -502,7 +511,8 @@ int main(int argc, char **argv)
         else if (strcmp(a, "--root") == 0 || strcmp(a, "--layout") == 0 || strcmp(a, "--frames") == 0 ||
                  strcmp(a, "--image-size") == 0 || strcmp(a, "--seq") == 0 || strcmp(a, "--det3d") == 0 ||
                  strcmp(a, "--det2d") == 0 || strcmp(a, "--out") == 0 || strcmp(a, "--calib-rot-deg") == 0 ||
-                 strcmp(a, "--calib-trans-m") == 0) return cli_missing(a);
+                 strcmp(a, "--calib-trans-m") == 0 || strcmp(a, "--oxts") == 0 ||
+                 strcmp(a, "--poses-out") == 0) return cli_missing(a);
         else return cli_unknown(a);
 #undef ARG
     }
@@ -589,6 +599,56 @@ int main(int argc, char **argv)
         return 1;
     }
     memset(&ts_tot, 0, sizeof ts_tot);
+    if (strcmp(oxts, "none") != 0) { /* ego poses from the oxts, where there are */
+        char path[4096], cpath[4096];
+        struct stat sb;
+        double Tiv[12];
+        const int auto_ = strcmp(oxts, "auto") == 0;
+        if (auto_) {
+            (void)snprintf(path, sizeof path, "%s/training/oxts/%s.txt", root, seq);
+        } else {
+            (void)snprintf(path, sizeof path, "%s", oxts);
+        }
+        (void)snprintf(cpath, sizeof cpath, "%s/training/calib/%s.txt", root, seq);
+        if (stat(path, &sb) == 0) {
+            if (kitti_read_imu_to_velo(cpath, Tiv) != 0) {
+                fprintf(stderr, "good-kitti: %s: no Tr_imu_to_velo (or Tr_imu_velo) for the poses of %s\n", cpath,
+                        path);
+                return 1;
+            }
+            poses = malloc(sizeof *poses * (size_t)(n_frames > 0 ? n_frames : 1));
+            if (poses == NULL) {
+                fprintf(stderr, "good-kitti: no memory for %d poses\n", n_frames);
+                return 1;
+            }
+            n_poses = kitti_read_oxts_poses(path, Tiv, poses, n_frames, &n_poses_bad);
+            if (n_poses < 0) {
+                fprintf(stderr, "good-kitti: %s: unreadable, or Tr_imu_to_velo is singular\n", path);
+                return 1;
+            }
+            if (n_poses < n_frames) {
+                fprintf(stderr, "good-kitti: %s: poses for frames 0-%ld of %d (%ld unreadable lines): the rest run "
+                                "in the sensor frame\n", path, n_poses - 1, n_frames, n_poses_bad);
+            }
+        } else if (!auto_) {
+            fprintf(stderr, "good-kitti: --oxts %s: no such file\n", path);
+            return 1;
+        }
+    }
+    if (poses_out != NULL) {
+        FILE *pf = fopen(poses_out, "w");
+        long k;
+        if (pf == NULL) {
+            perror(poses_out);
+            return 1;
+        }
+        for (k = 0; k < n_poses; k++) {
+            const double *T = poses[k];
+            fprintf(pf, "%ld %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", k, T[0], T[1], T[2],
+                    T[4], T[5], T[6], T[8], T[9], T[10], T[3], T[7], T[11]);
+        }
+        fclose(pf);
+    }
     /* the ground grid and the add stage's buffers: one allocation at start-up */
     ws_bytes = good_fuser_workspace_bytes(&opt.cfg);
     ws = NULL;
@@ -622,9 +682,17 @@ int main(int argc, char **argv)
         const good_object_t *objs = fused;
         good_frame_t fr;
         good_fuser_stats_t s;
+        good_pose3_t pose; /* the LiDAR in the fixed frame, where the oxts give it */
         size_t no = 0, k;
         int64_t t0, t1;
         memset(&fr, 0, sizeof fr);
+        for (k = 0; k < 12 && frame < n_poses; k++) {
+            if (k < 9) {
+                pose.R[k] = (float)poses[frame][4 * (k / 3) + k % 3];
+            } else {
+                pose.t[k - 9] = (float)poses[frame][4 * (k - 9) + 3];
+            }
+        }
         fr.t_us = (int64_t)frame * 100000; /* 10 Hz */
         fr.boxes3d = ks.b3 + ks.off3[frame];
         fr.n_boxes3d = ks.off3[frame + 1] - ks.off3[frame];
@@ -647,8 +715,8 @@ int main(int argc, char **argv)
             /* the tracker after the fuser: tracked boxes replace their detections */
             good_fuser_track_result_t res;
             good_track_stats_t ts;
-            st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, NULL, fused, GOOD_MAX_OBJECTS,
-                                       tracked, sizeof tracked / sizeof tracked[0], &res, &s, &ts);
+            st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, frame < n_poses ? &pose : NULL, fused,
+                                       GOOD_MAX_OBJECTS, tracked, sizeof tracked / sizeof tracked[0], &res, &s, &ts);
             objs = res.objs;
             no = res.n_objs;
             if (res.tracked) {
@@ -708,6 +776,7 @@ int main(int argc, char **argv)
                     det3d, det2d, ks.n_bad_lines, n_scans, n_scans - n_scans_reduced, n_scans_reduced);
             print_stats(sf, &tot, n_frames, us_total, us_max);
             fprintf(sf, "frames_from %s\n", ks.frames_from); /* seqmap, labels, detections, image_02, velodyne */
+            fprintf(sf, "poses %ld\n", n_poses); /* frames with an oxts pose (0: the sensor frame) */
             can_out_print_stats(&can, sf);
             if (opt.track) {
                 fprintf(sf, "track_in %u\ntrack_drop_invalid %u\ntrack_drop_class %u\ntrack_drop_capacity %u\n"
@@ -731,5 +800,6 @@ int main(int argc, char **argv)
     kitti_seq_free(&ks);
     free(scan);
     free(ws);
+    free(poses);
     return 0;
 }

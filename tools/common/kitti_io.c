@@ -60,6 +60,92 @@ static int invert(const double *T, double *I)
     return 0;
 }
 
+int kitti_read_imu_to_velo(const char *calib_path, double T[12])
+{
+    FILE *f = fopen(calib_path, "r");
+    int ok;
+    if (f == NULL) {
+        return -1;
+    }
+    ok = read_key(f, "Tr_imu_to_velo", T, 12) == 0 || read_key(f, "Tr_imu_velo", T, 12) == 0;
+    fclose(f);
+    return ok ? 0 : -1;
+}
+
+/* The devkit's pose of one oxts line: [Rz(yaw) Ry(pitch) Rx(roll) | Mercator x, y, alt] */
+static void oxts_pose(const double *o, double scale, double P[12])
+{
+    const double er = 6378137.0, pi = 3.14159265358979323846;
+    const double cx = cos(o[3]), sx = sin(o[3]), cy = cos(o[4]), sy = sin(o[4]), cz = cos(o[5]), sz = sin(o[5]);
+    /* Rz * Ry * Rx */
+    P[0] = cz * cy;
+    P[1] = cz * sy * sx - sz * cx;
+    P[2] = cz * sy * cx + sz * sx;
+    P[4] = sz * cy;
+    P[5] = sz * sy * sx + cz * cx;
+    P[6] = sz * sy * cx - cz * sx;
+    P[8] = -sy;
+    P[9] = cy * sx;
+    P[10] = cy * cx;
+    P[3] = scale * o[1] * pi * er / 180.0;
+    P[7] = scale * er * log(tan((90.0 + o[0]) * pi / 360.0));
+    P[11] = o[2];
+}
+
+long kitti_read_oxts_poses(const char *oxts_path, const double Tr_imu_velo[12], double (*T)[12], long cap,
+                           long *n_bad)
+{
+    FILE *f = fopen(oxts_path, "r");
+    char line[4096];
+    double Tvi[12], W0inv[12] = {0}, scale = 1.0;
+    long n = 0;
+    bool stop = false;
+    *n_bad = 0;
+    if (f == NULL) {
+        return -1;
+    }
+    if (invert(Tr_imu_velo, Tvi) != 0) { /* p_imu = Tvi p_velo */
+        fclose(f);
+        return -1;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        double o[6], P[12], W[12];
+        char *p = line, *end;
+        int k, got = 0;
+        if (stop || n >= cap) {
+            *n_bad += stop ? 1 : 0;
+            continue;
+        }
+        for (k = 0; k < 6; k++) {
+            o[k] = strtod(p, &end);
+            if (end == p || !isfinite(o[k])) {
+                break;
+            }
+            p = end;
+            got++;
+        }
+        if (got < 6 || fabs(o[0]) >= 90.0) {
+            stop = true;
+            (*n_bad)++;
+            continue;
+        }
+        if (n == 0) {
+            scale = cos(o[0] * 3.14159265358979323846 / 180.0);
+        }
+        oxts_pose(o, scale, P);
+        compose(P, Tvi, W); /* LiDAR(i) -> world */
+        if (n == 0 && invert(W, W0inv) != 0) {
+            stop = true;
+            (*n_bad)++;
+            continue;
+        }
+        compose(W0inv, W, T[n]); /* LiDAR(i) -> LiDAR(0) */
+        n++;
+    }
+    fclose(f);
+    return n;
+}
+
 int kitti_read_calib(const char *path, kitti_calib_t *c)
 {
     FILE *f = fopen(path, "r");

@@ -151,4 +151,18 @@ int kitti_seq_load_det(const char *root, const char *seq, const char *dir3d, uin
 int kitti_seq_load(const char *root, const char *seq, const char *det3d, const char *det2d, kitti_seq_t *out);
 void kitti_seq_free(kitti_seq_t *s);
 
+/* The IMU -> Velodyne transform of a calibration file (3x4 row-major): key Tr_imu_to_velo (object style)
+ * or Tr_imu_velo (tracking style). Returns 0, or -1 (missing; no message: the caller decides). */
+int kitti_read_imu_to_velo(const char *calib_path, double T[12]);
+
+/* KITTI oxts (the GPS/IMU file of a tracking sequence, one line per frame: lat lon alt roll pitch yaw and 24
+ * more values) as LiDAR poses in a fixed frame, for the tracker's ego motion. The devkit's convertOxtsToPose:
+ * Mercator with the first line's latitude as scale (earth radius 6378137 m), R = Rz(yaw) Ry(pitch) Rx(roll);
+ * then the LiDAR by Tr_imu_velo (p_velo = Tr p_imu), and the first frame's LiDAR as the origin, so T[i] maps
+ * LiDAR(i) to LiDAR(0) (3x4 row-major, double: the translations are differences of millions of metres).
+ * Reads at most cap lines; returns how many (>= 0), or -1 when the file cannot be opened; a line with fewer
+ * than 6 numbers or a non-finite one ends the list (*n_bad counts it, and every line after it). */
+long kitti_read_oxts_poses(const char *oxts_path, const double Tr_imu_velo[12], double (*T)[12], long cap,
+                           long *n_bad);
+
 #endif /* GOOD_KITTI_IO_H */

@@ -10,10 +10,12 @@ object's track id and its velocity on the LiDAR axes, as encoded before the CAN 
 each labelled track's geometric centre in the LiDAR frame (label_02 bottom centre + h / 2, through
 calib's R0_rect * Tr_velo_to_cam inverse), differentiated over the frame times (10 Hz) by a central
 difference over +-K frames (K = 2: smoothed over 5 frames; one-sided where the track starts or ends; no
-velocity for a track seen in one frame). KITTI here has no ego poses, so both are relative to the moving
-sensor, as the tracker's are without a pose input. A tracked object is paired with the nearest labelled
-object of its class in its frame within 2 m (bird's-eye centre, one-to-one, nearest first; Car also takes
-Van). Per class: the paired count, the speed error |v - v_gt| median and p95 (m/s), and over every reported
+velocity for a track seen in one frame). good-kitti runs with --oxts auto: where the KITTI tree has the
+sequence's oxts (ROOT/training/oxts/SEQ.txt) the tracker gets a pose per frame, written by --poses-out, and
+both are over ground on the sensor's axes (the reference's positions differentiated in the fixed frame). The
+KITTI in ../shared has no oxts, so there both are relative to the moving sensor. A tracked object is paired
+with the nearest labelled object of its class in its frame within 2 m (bird's-eye centre, one-to-one,
+nearest first; Car also takes Van). Per class: the paired count, the speed error |v - v_gt| median and p95 (m/s), and over every reported
 velocity the count above the physical limit (Car 60, Pedestrian 10, Cyclist 20 m/s), how many of those have
 no labelled object beside them (paired, 2 m) whose reference speed is over the limit too (a ghost: in the
 sensor frame a pedestrian passed at 12 m/s is real), the labelled objects over the limit, and the largest.
@@ -38,8 +40,23 @@ LIMIT = {"Car": 60.0, "Pedestrian": 10.0, "Cyclist": 20.0}
 DT = 0.1  # s, KITTI tracking frames
 
 
-def gt_velocities(root, seq, k):
-    """{frame: [(class, x, y, vx, vy)]} of the labelled objects with a velocity, LiDAR frame."""
+def read_poses(path):
+    """{frame: (R 3x3, t 3)} of good-kitti's --poses-out file (LiDAR(i) -> LiDAR(0)); {} when it has none."""
+    out = {}
+    if os.path.exists(path):
+        for line in open(path):
+            p = line.split()
+            if len(p) == 13:
+                v = np.array([float(x) for x in p[1:]])
+                out[int(p[0])] = (v[:9].reshape(3, 3), v[9:])
+    return out
+
+
+def gt_velocities(root, seq, k, poses=None):
+    """{frame: [(class, x, y, vx, vy)]} of the labelled objects with a velocity, LiDAR frame. With poses
+    ({frame: (R, t)}, LiDAR(i) -> a fixed frame): the velocity over ground, on the sensor's axes of the frame
+    (the positions go to the fixed frame, are differentiated there, and the difference is turned back by R^T);
+    a frame whose differentiation needs a frame without a pose has none."""
     calib = ab3dmot_ref.Calib(os.path.join(root, "training", "calib", f"{seq}.txt"))
     tracks = {}
     for line in open(os.path.join(root, "training", "label_02", f"{seq}.txt")):
@@ -50,7 +67,7 @@ def gt_velocities(root, seq, k):
         if cls is None:
             continue
         x, y, z, h, w, l, ry = (float(p[i]) for i in (13, 14, 15, 10, 11, 12, 16))
-        tracks.setdefault(int(p[1]), (cls, {}))[1][int(p[0])] = calib.cam_to_box(x, y, z, h, w, l, ry)[:2]
+        tracks.setdefault(int(p[1]), (cls, {}))[1][int(p[0])] = calib.cam_to_box(x, y, z, h, w, l, ry)[:3]
     out = {}
     for cls, pos in tracks.values():
         frames = sorted(pos)
@@ -60,7 +77,14 @@ def gt_velocities(root, seq, k):
             lo, hi = (a if a is not None else f), (b if b is not None else f)
             if hi == lo:
                 continue
-            v = (pos[hi] - pos[lo]) / ((hi - lo) * DT)
+            if poses is not None:
+                if lo not in poses or hi not in poses or f not in poses:
+                    continue
+                w_lo = poses[lo][0] @ pos[lo] + poses[lo][1]
+                w_hi = poses[hi][0] @ pos[hi] + poses[hi][1]
+                v = poses[f][0].T @ ((w_hi - w_lo) / ((hi - lo) * DT))
+            else:
+                v = (pos[hi] - pos[lo]) / ((hi - lo) * DT)
             out.setdefault(f, []).append((cls, pos[f][0], pos[f][1], v[0], v[1]))
     return out
 
@@ -140,15 +164,21 @@ def main():
     ghosts = {c: 0 for c in LIMIT}     # over the limit, and no labelled object beside it is over it
     nees = {c: [] for c in LIMIT}      # error^2 / the tracker's variance per component, paired objects
     ref_over = {c: 0 for c in LIMIT}   # labelled objects whose reference speed is over the limit
+    with_poses = []                    # the sequences with oxts poses: velocities over ground
     for s in seqs:
         ref = os.path.join(work, f"{s}.ref")
+        pose_path = os.path.join(work, f"{s}.poses")
         cmd = [a.good_kitti, "--root", a.root, "--seq", s, "--det3d", a.det3d, "--det2d", "rrc",
-               "--out", os.path.join(work, f"{s}.txt"), "--can-ref", ref, "--quiet"] + a.extra.split()
+               "--out", os.path.join(work, f"{s}.txt"), "--can-ref", ref, "--oxts", "auto", "--poses-out", pose_path,
+               "--quiet"] + a.extra.split()
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             print(" ".join(cmd), r.stderr, sep="\n")
             return 1
-        est, gt = tracked(ref), gt_velocities(a.root, s, a.half_window)
+        poses = read_poses(pose_path)  # the oxts where ROOT/training/oxts/SEQ.txt exists
+        if poses:
+            with_poses.append(s)
+        est, gt = tracked(ref), gt_velocities(a.root, s, a.half_window, poses or None)
         for f, objs in gt.items():
             for o in objs:
                 ref_over[o[0]] += float(np.hypot(o[3], o[4])) > LIMIT[o[0]]
@@ -164,8 +194,10 @@ def main():
                 speeds[o[0]].append(sp)
                 if sp > LIMIT[o[0]]:
                     over[o[0]][s] = over[o[0]].get(s, 0) + 1
+    frame = ("sensor frame" if not with_poses else "over ground" if len(with_poses) == len(seqs) else
+             f"over ground on {','.join(with_poses)} (oxts), else the sensor frame")
     print(f"eval_velocity: {len(seqs)} sequences, {a.det3d} + rrc, reference: central difference over "
-          f"+-{a.half_window} frames of the labelled tracks (sensor frame)\n")
+          f"+-{a.half_window} frames of the labelled tracks ({frame})\n")
     calib = []
     print("| class | paired | speed error median (m/s) | p95 | reported | over the limit | of them with no labelled "
           "object over it beside | reference over the limit | largest (m/s) |")
