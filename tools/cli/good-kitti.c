@@ -502,10 +502,11 @@ int main(int argc, char **argv)
             }
             calib_drift = 1;
         }
-        else if ((layout[0] == 'o' && strcmp(a, "--seq") == 0) ||
+        else if ((layout[0] == 'o' && (strcmp(a, "--seq") == 0 || strcmp(a, "--seqmap") == 0 ||
+                                       strcmp(a, "--oxts") == 0 || strcmp(a, "--poses-out") == 0)) ||
                  (layout[0] == 't' && (strcmp(a, "--frames") == 0 || strcmp(a, "--image-size") == 0))) {
-            fprintf(stderr, "good-kitti: %s is an option of the %s layout (--layout %s)\n", a,
-                    a[2] == 's' ? "tracking" : "object", a[2] == 's' ? "tracking" : "object");
+            const char *other = layout[0] == 'o' ? "tracking" : "object";
+            fprintf(stderr, "good-kitti: %s is an option of the %s layout (--layout %s)\n", a, other, other);
             return 2;
         }
         else if (strcmp(a, "--root") == 0 || strcmp(a, "--layout") == 0 || strcmp(a, "--frames") == 0 ||
