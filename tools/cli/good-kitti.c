@@ -417,6 +417,55 @@ done:
     return rc;
 }
 
+/* --oxts auto|FILE: the poses of the sequence's frames (LiDAR(i) -> LiDAR(0)) into *poses (malloc'd, or NULL
+ * when auto finds no file), their count into *n_poses. Returns 0, or -1 (message on stderr; nothing held). */
+static int load_poses(const char *root, const char *seq, const char *oxts, int n_frames, double (**poses)[12],
+                      long *n_poses)
+{
+    char path[4096], cpath[4096];
+    struct stat sb;
+    double Tiv[12];
+    long n_bad = 0;
+    const int auto_ = strcmp(oxts, "auto") == 0;
+    *poses = NULL;
+    *n_poses = 0;
+    if (auto_) {
+        (void)snprintf(path, sizeof path, "%s/training/oxts/%s.txt", root, seq);
+    } else {
+        (void)snprintf(path, sizeof path, "%s", oxts);
+    }
+    (void)snprintf(cpath, sizeof cpath, "%s/training/calib/%s.txt", root, seq);
+    if (stat(path, &sb) != 0) {
+        if (auto_) {
+            return 0; /* no oxts: the sensor frame */
+        }
+        fprintf(stderr, "good-kitti: --oxts %s: no such file\n", path);
+        return -1;
+    }
+    if (kitti_read_imu_to_velo(cpath, Tiv) != 0) {
+        fprintf(stderr, "good-kitti: %s: no Tr_imu_to_velo (or Tr_imu_velo) for the poses of %s\n", cpath, path);
+        return -1;
+    }
+    *poses = malloc(sizeof **poses * (size_t)(n_frames > 0 ? n_frames : 1));
+    if (*poses == NULL) {
+        fprintf(stderr, "good-kitti: no memory for %d poses\n", n_frames);
+        return -1;
+    }
+    *n_poses = kitti_read_oxts_poses(path, Tiv, *poses, n_frames, &n_bad);
+    if (*n_poses < 0) {
+        fprintf(stderr, "good-kitti: %s: unreadable, or Tr_imu_to_velo is singular\n", path);
+        free(*poses);
+        *poses = NULL;
+        *n_poses = 0;
+        return -1;
+    }
+    if (*n_poses < n_frames) {
+        fprintf(stderr, "good-kitti: %s: poses for frames 0-%ld of %d (%ld unreadable lines): the rest run in the "
+                        "sensor frame\n", path, *n_poses - 1, n_frames, n_bad);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *root = NULL, *seq = NULL, *det3d = NULL, *det2d = NULL, *out_path = NULL, *stats_path;
@@ -424,7 +473,7 @@ int main(int argc, char **argv)
     const char *seqmap = NULL; /* --seqmap FILE: the frame count (else ROOT/seqmaps/dev.seqmap, labels, ...) */
     const char *oxts = "none", *poses_out = NULL; /* --oxts (opt in: not measured on KITTI here), --poses-out */
     double (*poses)[12] = NULL;                   /* LiDAR(i) -> LiDAR(0), from the oxts */
-    long n_poses = 0, n_poses_bad = 0;
+    long n_poses = 0;
     static fuse_cli_t opt; /* the config lives here: the fuser keeps a pointer to it */
     static can_out_t can;  /* --can-log / --can: CAN output of the final objects */
     FILE *objects = NULL;
@@ -600,47 +649,18 @@ int main(int argc, char **argv)
         return 1;
     }
     memset(&ts_tot, 0, sizeof ts_tot);
-    if (strcmp(oxts, "none") != 0) { /* ego poses from the oxts, where there are */
-        char path[4096], cpath[4096];
-        struct stat sb;
-        double Tiv[12];
-        const int auto_ = strcmp(oxts, "auto") == 0;
-        if (auto_) {
-            (void)snprintf(path, sizeof path, "%s/training/oxts/%s.txt", root, seq);
-        } else {
-            (void)snprintf(path, sizeof path, "%s", oxts);
-        }
-        (void)snprintf(cpath, sizeof cpath, "%s/training/calib/%s.txt", root, seq);
-        if (stat(path, &sb) == 0) {
-            if (kitti_read_imu_to_velo(cpath, Tiv) != 0) {
-                fprintf(stderr, "good-kitti: %s: no Tr_imu_to_velo (or Tr_imu_velo) for the poses of %s\n", cpath,
-                        path);
-                return 1;
-            }
-            poses = malloc(sizeof *poses * (size_t)(n_frames > 0 ? n_frames : 1));
-            if (poses == NULL) {
-                fprintf(stderr, "good-kitti: no memory for %d poses\n", n_frames);
-                return 1;
-            }
-            n_poses = kitti_read_oxts_poses(path, Tiv, poses, n_frames, &n_poses_bad);
-            if (n_poses < 0) {
-                fprintf(stderr, "good-kitti: %s: unreadable, or Tr_imu_to_velo is singular\n", path);
-                return 1;
-            }
-            if (n_poses < n_frames) {
-                fprintf(stderr, "good-kitti: %s: poses for frames 0-%ld of %d (%ld unreadable lines): the rest run "
-                                "in the sensor frame\n", path, n_poses - 1, n_frames, n_poses_bad);
-            }
-        } else if (!auto_) {
-            fprintf(stderr, "good-kitti: --oxts %s: no such file\n", path);
-            return 1;
-        }
+    if (strcmp(oxts, "none") != 0 &&
+        load_poses(root, seq, oxts, n_frames, &poses, &n_poses) != 0) { /* ego poses from the oxts */
+        kitti_seq_free(&ks);
+        return 1;
     }
     if (poses_out != NULL) {
         FILE *pf = fopen(poses_out, "w");
         long k;
         if (pf == NULL) {
             perror(poses_out);
+            kitti_seq_free(&ks);
+            free(poses);
             return 1;
         }
         for (k = 0; k < n_poses; k++) {
