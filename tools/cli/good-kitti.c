@@ -49,10 +49,12 @@ static void usage(FILE *f)
           "              per frame, its own calib; no tracker: --no-track implied, --track-* refused), results in\n"
           "              DIR/NNNNNN.txt (KITTI object format); --image-size: the size of the frames without\n"
           "              training/image_2/NNNNNN.png (default 1242x375; --stats says which per frame)\n"
-          "  --oxts none|auto|FILE  ego poses for the tracker (tracking layout; default none; auto: ROOT/training/\n"
-          "              oxts/SEQ.txt where it exists, with calib's Tr_imu_to_velo; the devkit's oxts-to-pose): tracks\n"
-          "              in the first frame's LiDAR frame, velocities over ground; without poses, relative to the sensor\n"
-          "  --poses-out FILE  the poses used, a line per frame: frame R (9, row-major) t (3), LiDAR(i) -> LiDAR(0)\n",
+          "  --oxts none|auto|FILE  ego poses for the tracker (tracking layout; default none; auto:\n"
+          "              ROOT/training/oxts/SEQ.txt where it exists, with calib's Tr_imu_to_velo; the devkit's\n"
+          "              oxts-to-pose): tracks in the first frame's LiDAR frame, velocities over ground; without\n"
+          "              poses, relative to the sensor\n"
+          "  --poses-out FILE  the poses the tracker is given, a line per frame: frame R (9, row-major) t (3),\n"
+          "              LiDAR(i) -> LiDAR(0)\n",
           f);
     fuse_cli_usage(f);
     can_out_usage(f);
@@ -417,15 +419,17 @@ done:
     return rc;
 }
 
-/* --oxts auto|FILE: the poses of the sequence's frames (LiDAR(i) -> LiDAR(0)) into *poses (malloc'd, or NULL
- * when auto finds no file), their count into *n_poses. Returns 0, or -1 (message on stderr; nothing held). */
-static int load_poses(const char *root, const char *seq, const char *oxts, int n_frames, double (**poses)[12],
+/* --oxts auto|FILE: the poses of the sequence's frames (LiDAR(i) -> LiDAR(0)), as the tracker takes them, into
+ * *poses (malloc'd, or NULL when auto finds no file), their count into *n_poses. Returns 0, or -1 (message on
+ * stderr; nothing held). */
+static int load_poses(const char *root, const char *seq, const char *oxts, int n_frames, good_pose3_t **poses,
                       long *n_poses)
 {
     char path[4096], cpath[4096];
     struct stat sb;
-    double Tiv[12];
-    long n_bad = 0;
+    double Tiv[12], (*T)[12];
+    long n_bad = 0, i;
+    int k;
     const int auto_ = strcmp(oxts, "auto") == 0;
     *poses = NULL;
     *n_poses = 0;
@@ -446,12 +450,25 @@ static int load_poses(const char *root, const char *seq, const char *oxts, int n
         fprintf(stderr, "good-kitti: %s: no Tr_imu_to_velo (or Tr_imu_velo) for the poses of %s\n", cpath, path);
         return -1;
     }
+    T = malloc(sizeof *T * (size_t)(n_frames > 0 ? n_frames : 1));
     *poses = malloc(sizeof **poses * (size_t)(n_frames > 0 ? n_frames : 1));
-    if (*poses == NULL) {
+    if (T == NULL || *poses == NULL) {
         fprintf(stderr, "good-kitti: no memory for %d poses\n", n_frames);
+        free(T);
+        free(*poses);
+        *poses = NULL;
         return -1;
     }
-    *n_poses = kitti_read_oxts_poses(path, Tiv, *poses, n_frames, &n_bad);
+    *n_poses = kitti_read_oxts_poses(path, Tiv, T, n_frames, &n_bad);
+    for (i = 0; i < *n_poses; i++) { /* double (map differences) -> the tracker's float pose */
+        for (k = 0; k < 9; k++) {
+            (*poses)[i].R[k] = (float)T[i][4 * (k / 3) + k % 3];
+        }
+        for (k = 0; k < 3; k++) {
+            (*poses)[i].t[k] = (float)T[i][4 * k + 3];
+        }
+    }
+    free(T);
     if (*n_poses < 0) {
         fprintf(stderr, "good-kitti: %s: unreadable, or Tr_imu_to_velo is singular\n", path);
         free(*poses);
@@ -472,7 +489,7 @@ int main(int argc, char **argv)
     const char *objects_path, *layout = "tracking", *frames_spec = NULL, *image_size = NULL;
     const char *seqmap = NULL; /* --seqmap FILE: the frame count (else ROOT/seqmaps/dev.seqmap, labels, ...) */
     const char *oxts = "none", *poses_out = NULL; /* --oxts (opt in: not measured on KITTI here), --poses-out */
-    double (*poses)[12] = NULL;                   /* LiDAR(i) -> LiDAR(0), from the oxts */
+    good_pose3_t *poses = NULL;                   /* LiDAR(i) -> LiDAR(0), from the oxts */
     long n_poses = 0;
     static fuse_cli_t opt; /* the config lives here: the fuser keeps a pointer to it */
     static can_out_t can;  /* --can-log / --can: CAN output of the final objects */
@@ -663,10 +680,11 @@ int main(int argc, char **argv)
             free(poses);
             return 1;
         }
-        for (k = 0; k < n_poses; k++) {
-            const double *T = poses[k];
-            fprintf(pf, "%ld %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", k, T[0], T[1], T[2],
-                    T[4], T[5], T[6], T[8], T[9], T[10], T[3], T[7], T[11]);
+        for (k = 0; k < n_poses; k++) { /* what the tracker is given */
+            const float *R = poses[k].R, *t = poses[k].t;
+            fprintf(pf, "%ld %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", k, (double)R[0],
+                    (double)R[1], (double)R[2], (double)R[3], (double)R[4], (double)R[5], (double)R[6], (double)R[7],
+                    (double)R[8], (double)t[0], (double)t[1], (double)t[2]);
         }
         fclose(pf);
     }
@@ -703,17 +721,9 @@ int main(int argc, char **argv)
         const good_object_t *objs = fused;
         good_frame_t fr;
         good_fuser_stats_t s;
-        good_pose3_t pose; /* the LiDAR in the fixed frame, where the oxts give it */
         size_t no = 0, k;
         int64_t t0, t1;
         memset(&fr, 0, sizeof fr);
-        for (k = 0; k < 12 && frame < n_poses; k++) {
-            if (k < 9) {
-                pose.R[k] = (float)poses[frame][4 * (k / 3) + k % 3];
-            } else {
-                pose.t[k - 9] = (float)poses[frame][4 * (k - 9) + 3];
-            }
-        }
         fr.t_us = (int64_t)frame * 100000; /* 10 Hz */
         fr.boxes3d = ks.b3 + ks.off3[frame];
         fr.n_boxes3d = ks.off3[frame + 1] - ks.off3[frame];
@@ -736,8 +746,9 @@ int main(int argc, char **argv)
             /* the tracker after the fuser: tracked boxes replace their detections */
             good_fuser_track_result_t res;
             good_track_stats_t ts;
-            st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, frame < n_poses ? &pose : NULL, fused,
-                                       GOOD_MAX_OBJECTS, tracked, sizeof tracked / sizeof tracked[0], &res, &s, &ts);
+            const good_pose3_t *pose = frame < n_poses ? &poses[frame] : NULL; /* none: the sensor frame */
+            st = good_fuser_track_step(&fuser, opt.track ? &tracker : NULL, &fr, pose, fused, GOOD_MAX_OBJECTS,
+                                       tracked, sizeof tracked / sizeof tracked[0], &res, &s, &ts);
             objs = res.objs;
             no = res.n_objs;
             if (res.tracked) {

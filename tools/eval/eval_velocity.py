@@ -15,8 +15,8 @@ sequence's oxts (ROOT/training/oxts/SEQ.txt) the tracker gets a pose per frame, 
 both are over ground on the sensor's axes (the reference's positions differentiated in the fixed frame). The
 KITTI in ../shared has no oxts, so there both are relative to the moving sensor. A tracked object is paired
 with the nearest labelled object of its class in its frame within 2 m (bird's-eye centre, one-to-one,
-nearest first; Car also takes Van). Per class: the paired count, the speed error |v - v_gt| median and p95 (m/s), and over every reported
-velocity the count above the physical limit (Car 60, Pedestrian 10, Cyclist 20 m/s), how many of those have
+nearest first; Car also takes Van). Per class: the paired count, the speed error |v - v_gt| median and p95
+(m/s), and over every reported velocity the count above the physical limit (Car 60, Pedestrian 10, Cyclist 20 m/s), how many of those have
 no labelled object beside them (paired, 2 m) whose reference speed is over the limit too (a ghost: in the
 sensor frame a pedestrian passed at 12 m/s is real), the labelled objects over the limit, and the largest.
 Only valid velocities are reported (can-ref gives NaN until the track has estimated its velocity).
