@@ -486,6 +486,52 @@ static void test_fuser_ground_plane_copies_must_agree(void **state)
     good_fuser_deinit(&f);
 }
 
+/* The grid's area from the cameras' view (ground_view_margin_m): cameras 0 and 1 look forward (41.5 degrees
+ * to each side of +x, and 45 degrees left of that) from the LiDAR's origin, so their view starts at x = 0 and
+ * spans y; grown by the margin (4 m) and the grid's reach ((8 + 4 + 1) x 0.5 m): x from -10.5 m, cell 79 of
+ * the default 200. A margin < 0, a camera looking back, or one looking straight down: the whole grid. */
+static void test_fuser_ground_area_from_the_view(void **state)
+{
+    good_fuser_t f;
+    good_fuser_config_t cfg;
+    good_calib_t c = g_calib;
+    (void)state;
+    assert_int_equal(g_fuser.ground.ax0, 79); /* the fixture: the defaults */
+    assert_int_equal(g_fuser.ground.ax1, 200);
+    assert_int_equal(g_fuser.ground.ay0, 0);
+    assert_int_equal(g_fuser.ground.ay1, 200);
+    good_fuser_config_default(&cfg);
+    cfg.ground_view_margin_m = 0.0f; /* x from -6.5 m: cell 87 */
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(f.ground.ax0, 87);
+    good_fuser_deinit(&f);
+    cfg.ground_view_margin_m = -1.0f;
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(f.ground.ax0, 0);
+    good_fuser_deinit(&f);
+    cfg.ground_view_margin_m = NAN;
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_ERR_INVAL);
+    cfg.ground_view_margin_m = 4.0f;
+    camera_along(&c.cam[2], GOOD_PI_F); /* a third camera, looking back */
+    c.n_cameras = 3;
+    assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_OK);
+    assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+    assert_int_equal(f.ground.ax0, 0);
+    assert_int_equal(f.ground.ax1, 200);
+    good_fuser_deinit(&f);
+    {
+        /* the third camera looks straight down: its view on the ground is not a wedge */
+        static const float down[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};
+        memcpy(c.cam[2].T_cam_lidar.R, down, sizeof down);
+        assert_int_equal(good_fuser_init(&f, &cfg, &c), GOOD_OK);
+        assert_int_equal(good_fuser_set_workspace(&f, g_ws, sizeof g_ws), GOOD_OK);
+        assert_int_equal(f.ground.ax0, 0);
+        good_fuser_deinit(&f);
+    }
+}
+
 /* a scan: ground at -1.73 m and returns from the near faces of the boxes */
 static size_t scan(float *pts, size_t cap, const good_box3d_t *b, size_t nb, good_rng_t *r)
 {
@@ -687,6 +733,7 @@ int main(void)
         cmocka_unit_test(test_fuser_two_cameras_match_once),
         cmocka_unit_test(test_fuser_bad_input_is_counted),
         cmocka_unit_test(test_fuser_bad_calibration_rejected),
+        cmocka_unit_test(test_fuser_ground_area_from_the_view),
         cmocka_unit_test(test_fuser_ground_plane_copies_must_agree),
         cmocka_unit_test(test_fuser_zero_heap_per_frame),
         cmocka_unit_test(test_fuser_point_clouds),

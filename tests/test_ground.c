@@ -155,6 +155,60 @@ static void test_ground_rejected_count_and_corner_box(void **state)
     good_assert_near_d(good_ground_z(&g_st, 0.25f, 0.25f), -1.73, 1e-6);
 }
 
+/* good_ground_set_area: the points outside the area are not used; the cells further inside than the grid's
+ * reach (fill 8 + slope check 4 + 1 cells) hold bitwise what the whole grid gives; outside it, the plane;
+ * bad rectangles are refused and leave the area as it was */
+static void test_ground_area_inside_matches_whole_grid(void **state)
+{
+    static float whole[200 * 200];
+    good_rng_t r = {6u};
+    const size_t n = scene(-1.7f, 0.03f, true, &r);
+    const float reach = (8.0f + 4.0f + 1.0f) * 0.5f;
+    uint32_t in_area = 0, used_whole;
+    int i, j, n_cmp = 0;
+    size_t k;
+    (void)state;
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    used_whole = g_st.n_points_used;
+    for (i = 0; i < 200; i++) {
+        for (j = 0; j < 200; j++) {
+            whole[200 * j + i] = good_ground_z(&g_st, -49.75f + 0.5f * (float)i, -49.75f + 0.5f * (float)j);
+        }
+    }
+    /* refused: not finite, empty, outside the grid; the area stays the whole grid */
+    assert_int_equal(good_ground_set_area(&g_st, NAN, 40.0f, -30.0f, 30.0f), GOOD_ERR_INVAL);
+    assert_int_equal(good_ground_set_area(&g_st, 5.0f, 4.0f, -30.0f, 30.0f), GOOD_ERR_INVAL);
+    assert_int_equal(good_ground_set_area(&g_st, 60.0f, 70.0f, -30.0f, 30.0f), GOOD_ERR_INVAL);
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    assert_int_equal(g_st.n_points_used, used_whole);
+    /* the area [-5, 40] x [-30, 30]: cells 90..179 x 40..159 */
+    assert_int_equal(good_ground_set_area(&g_st, -5.0f, 39.99f, -30.0f, 29.99f), GOOD_OK);
+    assert_int_equal(good_ground_step(&g_st, g_pts, n, 4), GOOD_OK);
+    for (k = 0; k < n; k++) {
+        const float x = g_pts[4 * k], y = g_pts[4 * k + 1], z = g_pts[4 * k + 2];
+        in_area += (x >= -5.0f && x < 40.0f && y >= -30.0f && y < 30.0f && z >= -4.0f && z <= 1.0f) ? 1u : 0u;
+    }
+    assert_int_equal(g_st.n_points_used, in_area);
+    assert_true(in_area < used_whole);
+    for (i = 0; i < 200; i++) {
+        for (j = 0; j < 200; j++) {
+            const float x = -49.75f + 0.5f * (float)i, y = -49.75f + 0.5f * (float)j;
+            if (x > -5.0f + reach && x < 40.0f - reach && y > -30.0f + reach && y < 30.0f - reach) {
+                const float z = good_ground_z(&g_st, x, y);
+                assert_memory_equal(&z, &whole[200 * j + i], sizeof z);
+                n_cmp++;
+            }
+        }
+    }
+    assert_true(n_cmp > 4000);
+    /* outside the area and its fill: the plane, where the whole grid has the sloped ground */
+    good_assert_near_d(good_ground_z(&g_st, -20.0f, 0.0f), -1.73, 1e-6);
+    good_assert_near_d(whole[200 * 100 + 59], -1.7 - 0.03 * 20.0, 0.06);
+    /* under the box, inside: still the ground around it */
+    good_assert_near_d(good_ground_z(&g_st, 15.0f, 0.0f), -1.7 + 0.03 * 15.0, 0.06);
+    assert_int_equal(good_ground_set_area(&g_st, -50.0f, 50.0f, -50.0f, 50.0f), GOOD_OK);
+}
+
 static void test_ground_config_and_workspace(void **state)
 {
     good_ground_config_t c;
@@ -197,6 +251,7 @@ int main(void)
         cmocka_unit_test(test_ground_one_cell_odd_count_second_lowest),
         cmocka_unit_test(test_ground_fill_beyond_box_then_plane),
         cmocka_unit_test(test_ground_rejected_count_and_corner_box),
+        cmocka_unit_test(test_ground_area_inside_matches_whole_grid),
         cmocka_unit_test(test_ground_config_and_workspace),
         cmocka_unit_test(test_ground_zero_heap),
     };

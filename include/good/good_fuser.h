@@ -73,6 +73,12 @@ typedef struct good_fuser_config {
     bool enable_ground;          /**< build the ground grid from the frame's points (needs the workspace);
                                       default true; off or without points: ground.plane */
     good_ground_config_t ground; /**< ground grid */
+    float ground_view_margin_m;  /**< the grid takes points only within the cameras' view (the bounding
+                                      rectangle of their frustums on the ground) grown by this (m) and by the
+                                      grid's own reach (fill_passes + clear_radius_cells + 1 cells), so that
+                                      what the stages read there is what the whole grid gives; < 0: the whole
+                                      grid; default 4 (half a long vehicle: a box whose centre is outside the
+                                      image); a camera whose view is not bounded takes the whole grid */
     bool refine_on_plane;        /**< frames without a grid: refine's ground term against ground.plane
                                       (true) or no ground term (false, default: measured better) */
     float refine_gate_iou2d_min; /**< refine a matched box only where the IoU of its projected rectangle with

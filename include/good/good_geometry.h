@@ -172,6 +172,18 @@ float good_plane_z(const float plane[3], float x, float y);
  */
 good_status_t good_mat3_inv_d(const double A[9], double A_inv[9]);
 
+/**
+ * @brief The camera centre and the ray through a pixel of a 3x4 projection M = [A | m] (pixels from the
+ *        frame the points are in, row-major): C = -A^-1 m, d = A^-1 (u, v, 1), d turned to the front of the
+ *        camera (the projective depth grows along it). In double: A can be badly scaled.
+ * @param[in] M     the projection (good_camera_matrix)
+ * @param[in] u, v  the pixel (px)
+ * @param[out] C    the camera centre, in M's source frame
+ * @param[out] d    the ray's direction (not normalised)
+ * @return GOOD_OK; GOOD_ERR_NUMERIC for a singular A; GOOD_ERR_INVAL for NULL
+ */
+good_status_t good_pixel_ray(const float M[12], float u, float v, double C[3], double d[3]);
+
 #ifdef __cplusplus
 }
 #endif

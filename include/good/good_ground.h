@@ -44,6 +44,7 @@ typedef struct good_ground_state {
     float *z;          /**< per cell: ground height (NaN: none) */
     float *lo1, *lo2;  /**< per cell: the two lowest heights of the scan */
     uint16_t nx, ny;
+    uint16_t ax0, ax1, ay0, ay1; /**< the cells that take points: columns [ax0, ax1), rows [ay0, ay1) */
     uint32_t n_points_used, n_points_rejected;
 } good_ground_state_t;
 
@@ -56,6 +57,17 @@ good_status_t good_ground_config_default_checked(good_ground_config_t *cfg, size
     good_ground_config_default_checked((cfg), sizeof(good_ground_config_t), GOOD_ABI_FP_GROUND)
 /** @brief Bytes of workspace the config needs. */
 size_t good_ground_workspace_bytes(const good_ground_config_t *cfg);
+/**
+ * @brief Let only the cells that overlap [x0, x1] x [y0, y1] (m, the config's frame) take points: a point
+ *        elsewhere is not used (not counted as used nor rejected), and the cells there hold the plane, or
+ *        the fill from a cell of the area within fill_passes. The cells of the area that are further than
+ *        fill_passes + clear_radius_cells from its edge hold what they hold with the whole grid (bitwise:
+ *        the slope check and the fill reach no further). What the fuser uses for the cameras' view
+ *        (good_fuser_config_t::ground_view_margin_m). Kept until the next call; init takes the whole grid.
+ * @return GOOD_OK; GOOD_ERR_INVAL for NULL, a bound not finite, x1 < x0 or y1 < y0, or a rectangle that
+ *         overlaps no cell (the area is then unchanged)
+ */
+good_status_t good_ground_set_area(good_ground_state_t *st, float x0, float x1, float y0, float y1);
 /** @brief Check the config and take the workspace (GOOD_ERR_WORKSPACE if too small). */
 good_status_t good_ground_init_checked(good_ground_state_t *st, const good_ground_config_t *cfg, void *workspace,
                                        size_t workspace_bytes, size_t state_bytes, uint32_t abi_fp);

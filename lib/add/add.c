@@ -185,31 +185,6 @@ good_status_t good_add_collect(good_add_state_t *st, const good_add_camera_t *ca
     return GOOD_OK;
 }
 
-/* camera centre C and the ray A^-1 (u, v, 1) of M = [A | m] (double: A can be badly scaled) */
-static bool camera_ray(const float *M, float u, float v, double C[3], double d[3])
-{
-    const double A[9] = {(double)M[0], (double)M[1], (double)M[2], (double)M[4], (double)M[5],
-                         (double)M[6], (double)M[8], (double)M[9], (double)M[10]};
-    double inv[9];
-    const double m[3] = {(double)M[3], (double)M[7], (double)M[11]};
-    const double pix[3] = {(double)u, (double)v, 1.0};
-    const bool ok = good_mat3_inv_d(A, inv) == GOOD_OK;
-    if (ok) {
-        int r;
-        for (r = 0; r < 3; r++) {
-            C[r] = -(inv[3 * r] * m[0] + inv[3 * r + 1] * m[1] + inv[3 * r + 2] * m[2]);
-            d[r] = inv[3 * r] * pix[0] + inv[3 * r + 1] * pix[1] + inv[3 * r + 2] * pix[2];
-        }
-        /* the ray must go to the front of the camera: w = M row 3 . (C + t d) grows with t */
-        if (A[6] * d[0] + A[7] * d[1] + A[8] * d[2] < 0.0) {
-            d[0] = -d[0];
-            d[1] = -d[1];
-            d[2] = -d[2];
-        }
-    }
-    return ok;
-}
-
 /* non-ground points of one candidate inside the cuboid at (x, y, z) */
 static uint16_t count_inside(const float *pts, uint16_t n, float x, float y, float z, float cy, float sy,
                              float hl, float hw, float hh)
@@ -252,7 +227,7 @@ static good_status_t ground_hit(const good_add_config_t *cfg, const good_add_cam
     double t;
     float rn;
     int it;
-    if (!camera_ray(cam->M, 0.5f * (b2->u_min + b2->u_max), b2->v_max, fit->C, d)) {
+    if (good_pixel_ray(cam->M, 0.5f * (b2->u_min + b2->u_max), b2->v_max, fit->C, d) != GOOD_OK) {
         st = GOOD_ERR_RANGE;
     } else if (d[2] < -1e-9) { /* below the horizon */
         t = ((double)ground_z(NULL, plane, (float)fit->C[0], (float)fit->C[1]) - fit->C[2]) / d[2];

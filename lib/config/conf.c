@@ -120,6 +120,7 @@ static const good_conf_key_t k_keys[] = {
     KEY("fuser.ground.plane", FU, fc_t, ground.plane, F, 3, 0, -1e4, 1e4, "m, m/m, m/m", "fallback plane z = c0 + c1 x + c2 y (LiDAR frame); KITTI: -1.73 0 0"),
     KEY("fuser.ground.fill_passes", FU, fc_t, ground.fill_passes, I, 1, 0, 0, 64, "cells", "empty cells take the nearest ground cell within this"),
     KEY("fuser.ground.clear_radius_cells", FU, fc_t, ground.clear_radius_cells, I, 1, 0, 1, 16, "cells", "neighbourhood of the slope check"),
+    KEY("fuser.ground_view_margin_m", FU, fc_t, ground_view_margin_m, F, 1, 0, -1e4, 1e4, "m", "the grid takes points within the cameras' view grown by this and its reach (< 0: the whole grid)"),
     KEY("fuser.ground_plane", FU, fc_t, ground_plane, F, 3, 0, -1e4, 1e4, "m, m/m, m/m", "second copy of fuser.ground.plane: must equal it"),
     /* ---- add ---- */
     KCLS("fuser.add.size_prior.*", FU, fc_t, add.size_prior, F, 3, 0, 0, 1e3, "m", "l w h prior per class (l = 0: never added)"),

@@ -45,6 +45,9 @@ good_status_t good_fuser_config_default_checked(good_fuser_config_t *cfg, size_t
     cfg->enable_add = true;
     cfg->enable_ground = true;
     good_ground_config_default(&cfg->ground);
+    /* the grid where the cameras look: the same outputs as the whole grid on every development frame with
+     * a scan, a quarter less grid time on a 360-degree scan seen by KITTI's front camera (docs/stages/ground.md) */
+    cfg->ground_view_margin_m = 4.0f;
     good_add_config_default(&cfg->add);
     cfg->max_points = 150000u; /* a 64-beam scan is about 120k */
     for (c = 0; c < GOOD_MAX_CLASSES; c++) {
@@ -211,7 +214,7 @@ good_status_t good_fuser_init_checked(good_fuser_t *f, const good_fuser_config_t
         !isfinite(cfg->w_near_m) || !isfinite(cfg->image_margin_px) || !isfinite(cfg->ground_plane[0]) ||
         !isfinite(cfg->ground_plane[1]) || !isfinite(cfg->ground_plane[2]) || !(cfg->kod_min_height_px >= 0.0f) ||
         !isfinite(cfg->kod_min_height_px) || !(cfg->kod_max_occlusion >= 0.0f && cfg->kod_max_occlusion <= 1.0f) ||
-        cfg->max_points == 0u || !refine_gates_ok(cfg)) {
+        cfg->max_points == 0u || !refine_gates_ok(cfg) || !isfinite(cfg->ground_view_margin_m)) {
         return GOOD_ERR_INVAL;
     }
     if (!same_plane(cfg->ground_plane, cfg->ground.plane)) {
@@ -239,6 +242,76 @@ good_status_t good_fuser_init_checked(good_fuser_t *f, const good_fuser_config_t
     }
     f->cfg = cfg;
     return GOOD_OK;
+}
+
+/* Grows the rectangle r (x0, x1, y0, y1) to hold camera c's view on the ground: the camera centre and, far
+ * along each image corner's ray, a point beyond the grid. The view is the cone of those rays; seen from
+ * above it is a wedge from the centre, inside the triangle of the centre and the far points of its two
+ * extreme rays whenever it is narrower than 180 degrees (every corner's horizontal direction within 87
+ * degrees of their mean). False: not bounded that way (a ray near the vertical, a view as wide as 180
+ * degrees, a singular camera). */
+static bool grow_by_view(const good_camera_t *cam, const float M[12], double r[4])
+{
+    const float u[4] = {0.0f, cam->width_px, 0.0f, cam->width_px};
+    const float v[4] = {0.0f, 0.0f, cam->height_px, cam->height_px};
+    /* the triangle holds the wedge out to far_m x cos(87 deg) = 5e5 m from the centre: beyond any grid (the
+     * conf keys bound its area to +-1e4 m) */
+    const double far_m = 1e7;
+    double C[3], d[3], h[4][2], w[2] = {0.0, 0.0}, wn;
+    int k;
+    for (k = 0; k < 4; k++) {
+        double hn;
+        if (good_pixel_ray(M, u[k], v[k], C, d) != GOOD_OK) {
+            return false;
+        }
+        hn = sqrt((d[0] * d[0]) + (d[1] * d[1]));
+        if (!(hn > 0.2 * sqrt((hn * hn) + (d[2] * d[2])))) { /* steeper than 78 degrees, or not finite */
+            return false;
+        }
+        h[k][0] = d[0] / hn;
+        h[k][1] = d[1] / hn;
+        w[0] += h[k][0];
+        w[1] += h[k][1];
+    }
+    wn = sqrt((w[0] * w[0]) + (w[1] * w[1]));
+    if (!(wn > 0.0)) {
+        return false;
+    }
+    for (k = 0; k < 4; k++) {
+        if (!(((h[k][0] * w[0]) + (h[k][1] * w[1])) > 0.05 * wn)) {
+            return false;
+        }
+    }
+    for (k = -1; k < 4; k++) {
+        const double px = k < 0 ? C[0] : C[0] + (far_m * h[k][0]), py = k < 0 ? C[1] : C[1] + (far_m * h[k][1]);
+        r[0] = px < r[0] ? px : r[0];
+        r[1] = px > r[1] ? px : r[1];
+        r[2] = py < r[2] ? py : r[2];
+        r[3] = py > r[3] ? py : r[3];
+    }
+    return true;
+}
+
+/* The grid's area: the cameras' view grown by ground_view_margin_m and by the grid's reach (good_ground.h),
+ * or the whole grid (a margin < 0, no camera, or a view that is not bounded). */
+static void ground_view_area(good_fuser_t *f)
+{
+    const good_fuser_config_t *cfg = f->cfg;
+    const good_ground_config_t *g = &cfg->ground;
+    double r[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY}, grow;
+    uint8_t c;
+    bool bounded = cfg->ground_view_margin_m >= 0.0f && f->calib.n_cameras > 0u;
+    for (c = 0; bounded && c < f->calib.n_cameras; c++) {
+        bounded = grow_by_view(&f->calib.cam[c], f->M[c], r);
+    }
+    grow = (double)cfg->ground_view_margin_m +
+           (((double)g->fill_passes + (double)g->clear_radius_cells + 1.0) * (double)g->cell_m);
+    if (!bounded || good_ground_set_area(&f->ground, (float)fmax(r[0] - grow, (double)g->x_min),
+                                         (float)fmin(r[1] + grow, (double)g->x_max),
+                                         (float)fmax(r[2] - grow, (double)g->y_min),
+                                         (float)fmin(r[3] + grow, (double)g->y_max)) != GOOD_OK) {
+        (void)good_ground_set_area(&f->ground, g->x_min, g->x_max, g->y_min, g->y_max);
+    }
 }
 
 /* the ground cells first, then the add buffers, each float-aligned */
@@ -274,6 +347,7 @@ good_status_t good_fuser_set_workspace(good_fuser_t *f, void *ws, size_t bytes)
     if ((st = good_ground_init(&f->ground, &f->cfg->ground, ws, g)) < 0) {
         return st;
     }
+    ground_view_area(f);
     if ((st = good_add_init(&f->add, &f->cfg->add, (unsigned char *)ws + g, bytes - g)) < 0) {
         return st;
     }

@@ -79,7 +79,41 @@ good_status_t good_ground_init_checked(good_ground_state_t *st, const good_groun
     st->lo2 = st->lo1 + n;
     st->nx = nx;
     st->ny = ny;
+    st->ax1 = nx;
+    st->ay1 = ny;
     st->cfg = cfg;
+    return GOOD_OK;
+}
+
+/* [lo, hi] (m) along one axis of the grid -> the cells [*c0, *c1) that overlap it (false: none) */
+static bool area_cells(float lo, float hi, float origin, float cell, uint16_t n, uint16_t *c0, uint16_t *c1)
+{
+    const double a = floor(((double)lo - (double)origin) / (double)cell);
+    const double b = floor(((double)hi - (double)origin) / (double)cell) + 1.0;
+    const double a0 = a < 0.0 ? 0.0 : a, b1 = b > (double)n ? (double)n : b;
+    if (!(b1 > a0)) {
+        return false;
+    }
+    *c0 = (uint16_t)a0;
+    *c1 = (uint16_t)b1;
+    return true;
+}
+
+good_status_t good_ground_set_area(good_ground_state_t *st, float x0, float x1, float y0, float y1)
+{
+    const good_ground_config_t *c;
+    uint16_t ax0, ax1, ay0, ay1;
+    GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL, GOOD_ERR_INVAL);
+    c = st->cfg;
+    if (!isfinite(x0) || !isfinite(x1) || !isfinite(y0) || !isfinite(y1) || x1 < x0 || y1 < y0 ||
+        !area_cells(x0, x1, c->x_min, c->cell_m, st->nx, &ax0, &ax1) ||
+        !area_cells(y0, y1, c->y_min, c->cell_m, st->ny, &ay0, &ay1)) {
+        return GOOD_ERR_INVAL;
+    }
+    st->ax0 = ax0;
+    st->ax1 = ax1;
+    st->ay0 = ay0;
+    st->ay1 = ay1;
     return GOOD_OK;
 }
 
@@ -116,7 +150,9 @@ static void block_offsets(const good_ground_state_t *st, const float *pts, size_
 {
     const good_ground_config_t *c = st->cfg;
     const float inv = 1.0f / c->cell_m;
-    const float fnx = (float)st->nx, fny = (float)st->ny;
+    /* the area's cells (good_ground_set_area; the whole grid by default): the same cell of every point as
+     * without it, since the offsets are still taken from the grid's origin */
+    const float fx0 = (float)st->ax0, fy0 = (float)st->ay0, fx1 = (float)st->ax1, fy1 = (float)st->ay1;
     /* locals: the points are floats, and so are the config fields (aliasing) */
     const float x0 = c->x_min, y0 = c->y_min, zlo = c->z_min, zhi = c->z_max;
     const uint16_t nx16 = st->nx;
@@ -127,7 +163,7 @@ static void block_offsets(const good_ground_state_t *st, const float *pts, size_
         const float z = p[2];
         const float fx = (p[0] - x0) * inv, fy = (p[1] - y0) * inv;
         /* outside the area or the height band; NaN fails every comparison */
-        const bool ok = ((fx >= 0.0f) & (fy >= 0.0f) & (fx < fnx) & (fy < fny) & (z >= zlo) & (z <= zhi)) != 0;
+        const bool ok = ((fx >= fx0) & (fy >= fy0) & (fx < fx1) & (fy < fy1) & (z >= zlo) & (z <= zhi)) != 0;
         const int ix = (int)(ok ? fx : 0.0f), iy = (int)(ok ? fy : 0.0f); /* floor: >= 0 */
         /* 16 x 16 -> 32 bit multiply (SSE2 has it; not 32 x 32) */
         off[j] = ok ? 2u * ((uint32_t)(uint16_t)iy * nx16 + (uint32_t)ix) : 1u;

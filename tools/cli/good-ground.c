@@ -35,6 +35,7 @@ static void usage(FILE *f)
 {
     fputs("usage: good-ground --points SCAN.bin (--query XY.txt | --heights OUT.f32 | --bench N)\n"
           "                   [--cell M] [--slope S] [--tol M] [--radius CELLS] [--fill PASSES]\n"
+          "                   [--area XMIN,XMAX,YMIN,YMAX (m; default -50,50,-50,50)]\n"
           "  SCAN.bin: float32 x y z intensity per point (LiDAR frame); prints z_ground per \"x y\" line of\n"
           "  XY.txt; --heights: each point's height above the ground (float32); --bench N: ms per grid build\n",
           f);
@@ -46,6 +47,24 @@ static int release(void *ws, float *pts, int rc)
     free(ws);
     free(pts);
     return rc;
+}
+
+/* --area XMIN,XMAX,YMIN,YMAX: the grid's area (good_ground_config_t x_min .. y_max); 0 or 1 (an error) */
+static int parse_area(const char *v, good_ground_config_t *cfg)
+{
+    float a[4];
+    char tail;
+    if (sscanf(v, "%f,%f,%f,%f%c", &a[0], &a[1], &a[2], &a[3], &tail) != 4 || !isfinite(a[0]) || !isfinite(a[1]) ||
+        !isfinite(a[2]) || !isfinite(a[3]) || !(a[1] > a[0]) || !(a[3] > a[2])) {
+        fprintf(stderr, "good-ground: --area '%s': four finite numbers XMIN,XMAX,YMIN,YMAX with XMAX > XMIN and "
+                        "YMAX > YMIN\n", v);
+        return 1;
+    }
+    cfg->x_min = a[0];
+    cfg->x_max = a[1];
+    cfg->y_min = a[2];
+    cfg->y_max = a[3];
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -68,7 +87,8 @@ int main(int argc, char **argv)
         int bad = 0;
         if (strcmp(a, "--points") != 0 && strcmp(a, "--query") != 0 && strcmp(a, "--cell") != 0 &&
             strcmp(a, "--bench") != 0 && strcmp(a, "--heights") != 0 && strcmp(a, "--slope") != 0 &&
-            strcmp(a, "--tol") != 0 && strcmp(a, "--radius") != 0 && strcmp(a, "--fill") != 0) {
+            strcmp(a, "--tol") != 0 && strcmp(a, "--radius") != 0 && strcmp(a, "--fill") != 0 &&
+            strcmp(a, "--area") != 0) {
             return cli_unknown(a);
         }
         if (v == NULL) return cli_missing(a);
@@ -81,6 +101,7 @@ int main(int argc, char **argv)
         else if (strcmp(a, "--slope") == 0) bad = cli_float(a, v, 1e-6, 100.0, &cfg.max_slope);
         else if (strcmp(a, "--tol") == 0) bad = cli_float(a, v, 0.0, 100.0, &cfg.step_tol_m);
         else if (strcmp(a, "--radius") == 0) bad = cli_u16(a, v, 1, 16, &cfg.clear_radius_cells);
+        else if (strcmp(a, "--area") == 0) bad = parse_area(v, &cfg);
         else bad = cli_u16(a, v, 0, 64, &cfg.fill_passes);
         if (bad != 0) return CLI_EXIT_USAGE;
     }

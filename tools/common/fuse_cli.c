@@ -80,6 +80,7 @@ static const flag_key_t k_flags[] = {
     {"--kod-max-occlusion", "fuser.kod_max_occlusion", NULL},
     {"--vars", "fuser.refine.var_mask", NULL},
     {"--w-ground", "fuser.refine.w_ground", NULL},
+    {"--ground-view-margin", "fuser.ground_view_margin_m", NULL},
     {"--w-ratio", "fuser.refine.w_ratio", NULL},
     {"--bound-xy", "fuser.refine.bound_xy_m", NULL},
     {"--bound-yaw", "fuser.refine.bound_yaw_rad", NULL},
@@ -119,6 +120,7 @@ void fuse_cli_usage(FILE *f)
           "              --kod-thr CLASS=T (normalised score; repeatable)  --kod-min-height PX\n"
           "              --kod-max-occlusion SHARE\n"
           "              --w-ground W  --w-ratio W  --no-ground (plane, not the grid)\n"
+          "              --ground-view-margin M (the grid where the cameras look, grown by M m; < 0: all of it)\n"
           "              --refine-on-plane (frames without a grid: ground term against the plane)\n"
           "              --add-mode paper|both|none  --add-z keep|reseat  --add-bottom-margin PX  --add-trunc-quantile Q\n"
           "              --add-yaw-points N (yaw fitted to the points, N steps over 90 degrees; 0 off)\n"
