@@ -244,6 +244,32 @@ def test_known_answer_half_recall(tmp_path):
     assert ap(run(tmp_path, gt, tps + fps + high)) == pytest.approx(40.0, abs=1e-9)
 
 
+def test_known_answer_last_tp_forced(tmp_path, monkeypatch):
+    # The official getThresholds always takes the last TP's score. 160 GT (one per frame), TPs in frames
+    # 0-4 with scores 0.9, 0.8, 0.79, 0.78, 0.77, no FP. Recall step 1/160, grid 1/40 = 4/160:
+    #   0.9 kept (current 0 -> 4/160); 0.8 (l = 2/160) and 0.79 (3/160) skipped; 0.78 (l = 4/160) kept
+    #   (current -> 8/160); 0.77, the last, kept although its recall 5/160 is 3/160 short of the grid.
+    # Precision 1 at positions 0..2: R40 = 2 / 40 = 5 %.
+    gt = [box(i, 0.0, 20.0) for i in range(160)]
+    tps = [box(i, 0.0, 20.0, score=s) for i, s in enumerate((0.9, 0.8, 0.79, 0.78, 0.77))]
+    r = run(tmp_path, gt, tps)
+    assert r["pooled"]["Car"]["3d"]["moderate"]["thresholds"] == [0.9, 0.78, 0.77]
+    assert ap(r) == pytest.approx(5.0, abs=1e-9)
+    # One more TP (frame 5, 0.4) below 10 FPs (0.5): 0.77 is no longer last and is skipped (its recall 5/160
+    # is further from 8/160 than 6/160), 0.4 is taken with precision 6 / 16: R40 = (1 + 0.375) / 40 = 3.4375 %,
+    # lower with one more TP and no FP above any earlier TP (docs/stages/add.md, "Car not below").
+    fps = [box(i, 0.0, 50.0, score=0.5) for i in range(10, 20)]
+    r = run(tmp_path, gt, tps + fps + [box(5, 0.0, 20.0, score=0.4)])
+    assert r["pooled"]["Car"]["3d"]["moderate"]["thresholds"] == [0.9, 0.78, 0.4]
+    assert ap(r) == pytest.approx(3.4375, abs=1e-9)
+    # The diagnostic get_thresholds_spaced applies the spacing rule to the last TP too: without the tail TP,
+    # 0.77 (3/160 from the grid, more than half a step) is not taken: R40 = 1 / 40 = 2.5 %.
+    monkeypatch.setattr(ke, "get_thresholds", ke.get_thresholds_spaced)
+    r = run(tmp_path, gt, tps)
+    assert r["pooled"]["Car"]["3d"]["moderate"]["thresholds"] == [0.9, 0.78]
+    assert ap(r) == pytest.approx(2.5, abs=1e-9)
+
+
 # ------------------------------------------------------------------------------------------------
 # protocol rules
 # ------------------------------------------------------------------------------------------------

@@ -298,6 +298,9 @@ def main():
                     help="an extra rung (repeatable): NAME=good-kitti arguments")
     ap.add_argument("--out", help="work folder (default: a temporary one)")
     ap.add_argument("--md", help="also write the tables to this file")
+    ap.add_argument("--thresholds", choices=("official", "spaced"), default="official",
+                    help="AP's score thresholds: the official rule (default), or a diagnostic that does not "
+                         "force the last TP's score in (kitti_eval.get_thresholds_spaced; not a KITTI figure)")
     ap.add_argument("--json", help="write every figure to this file")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--png", metavar="DIR", help="render, per set, the frame with the most added cuboids of the "
@@ -315,6 +318,9 @@ def main():
                          "AP, pooled over the training sets, is below the reference's by more than --harm-tol)")
     ap.add_argument("--harm-tol", type=float, default=0.05, help="AP points (default 0.05)")
     a = ap.parse_args()
+    if a.thresholds == "spaced":
+        kitti_eval.get_thresholds = kitti_eval.get_thresholds_spaced
+        print("eval_points: --thresholds spaced: a diagnostic, not the official AP", file=sys.stderr)
     rungs = dict(RUNGS)
     for spec in a.rung:
         name, _, args = spec.partition("=")

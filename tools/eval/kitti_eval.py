@@ -408,6 +408,24 @@ def get_thresholds(scores, n_gt, n_sample_pts=N_SAMPLE_PTS):
     return t
 
 
+_official_thresholds = get_thresholds  # what get_thresholds_spaced builds on, even where a tool swaps it in
+
+
+def get_thresholds_spaced(scores, n_gt, n_sample_pts=N_SAMPLE_PTS):
+    """A diagnostic, not the official rule: get_thresholds with its spacing rule applied to the last TP
+    too. The official code always takes the last TP's score as a threshold, so a run whose lowest TP is
+    followed by no further TP gains a recall position that one more TP at the tail (after FPs) takes away
+    (docs/stages/add.md, "Car not below")."""
+    t = _official_thresholds(scores, n_gt, n_sample_pts)
+    v = sorted(scores, reverse=True)
+    if t and v:
+        step = 1.0 / (n_sample_pts - 1.0)
+        before = (len(t) - 1) * step  # the recall position the last threshold was taken for
+        if before - len(v) / n_gt > step / 2.0:
+            t = t[:-1]
+    return t
+
+
 def ap_from_counts(tp, fp, fn):
     """Precision per threshold, the max-envelope and AP R40 (mean of positions 1..40, in %)."""
     k = len(tp)
