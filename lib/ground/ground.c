@@ -146,7 +146,7 @@ static float plane_at(const good_ground_config_t *c, int x, float cy)
  * store to the grid: vectorisable. The box is not reduced here (SSE2 has no 32-bit integer min / max:
  * four reductions were a quarter of the loop's instructions): used_box finds it in the grid. */
 static void block_offsets(const good_ground_state_t *st, const float *pts, size_t m, size_t stride,
-                          uint32_t *off, uint32_t *used, uint32_t *rejected)
+                          uint32_t idle, uint32_t *off, uint32_t *used, uint32_t *rejected)
 {
     const good_ground_config_t *c = st->cfg;
     const float inv = 1.0f / c->cell_m;
@@ -166,7 +166,7 @@ static void block_offsets(const good_ground_state_t *st, const float *pts, size_
         const bool ok = ((fx >= fx0) & (fy >= fy0) & (fx < fx1) & (fy < fy1) & (z >= zlo) & (z <= zhi)) != 0;
         const int ix = (int)(ok ? fx : 0.0f), iy = (int)(ok ? fy : 0.0f); /* floor: >= 0 */
         /* 16 x 16 -> 32 bit multiply (SSE2 has it; not 32 x 32) */
-        off[j] = ok ? 2u * ((uint32_t)(uint16_t)iy * nx16 + (uint32_t)ix) : 1u;
+        off[j] = ok ? 2u * ((uint32_t)(uint16_t)iy * nx16 + (uint32_t)ix) : idle;
         u += ok ? 1u : 0u;
         /* non-finite: p - p is NaN for an Inf or a NaN, 0 for any finite p (fewer instructions than three
          * isfinite; the same count) */
@@ -240,6 +240,9 @@ static void cell_lows(good_ground_state_t *st, const float *pts, size_t n_pts, s
     const size_t part = GROUND_BLOCK / GROUND_STREAMS;
     float *lo = st->lo1; /* 2 n floats: lo1 and lo2 are contiguous */
     uint32_t off[GROUND_BLOCK]; /* each quarter's block in turn */
+    /* a point not used goes to its quarter's own cell (0..3, unchanged by +inf): four short store chains
+     * instead of one through cell 0 */
+    const uint32_t idle[GROUND_STREAMS] = {1u, n > 1u ? 3u : 1u, n > 2u ? 5u : 1u, n > 3u ? 7u : 1u};
     uint32_t used = 0, rejected = 0;
     size_t i, j, s;
     for (i = 0; i < 2u * n; i++) {
@@ -252,12 +255,12 @@ static void cell_lows(good_ground_state_t *st, const float *pts, size_t n_pts, s
             const size_t m = b0 < e ? (e - b0 < part ? e - b0 : part) : 0u;
             ps[s] = pts + b0 * stride;
             if (stride == 4u) { /* the usual layout (x y z intensity): a constant stride vectorises */
-                block_offsets(st, ps[s], m, 4u, off + s * part, &used, &rejected);
+                block_offsets(st, ps[s], m, 4u, idle[s], off + s * part, &used, &rejected);
             } else {
-                block_offsets(st, ps[s], m, stride, off + s * part, &used, &rejected);
+                block_offsets(st, ps[s], m, stride, idle[s], off + s * part, &used, &rejected);
             }
             for (j = m; j < part; j++) {
-                off[s * part + j] = 1u; /* no point (idle) */
+                off[s * part + j] = idle[s]; /* no point */
             }
         }
         for (j = 0; j < part; j++) {
