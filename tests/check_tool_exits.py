@@ -225,6 +225,8 @@ def main():
         numbers = [
             ("good-ground", [t.get("good-ground"), "--points", scan, "--bench", "1", "--cell", "2x"], "--cell"),
             ("good-ground", [t.get("good-ground"), "--points", scan, "--bench", "1", "--radius", "99"], "--radius"),
+            ("good-ground", [t.get("good-ground"), "--points", scan, "--bench", "1", "--area", "1,0,0"], "--area"),
+            ("good-ground", [t.get("good-ground"), "--points", scan, "--bench", "1", "--area", "60,70,0,1"], "--area"),
             ("good-multicam", [t.get("good-multicam"), scan, "--trials", "2x"], "--trials"),
             ("good-multicam", [t.get("good-multicam"), scan, "--gate-iou", "nan"], "--gate-iou"),
             ("kitti2lcm", [t.get("kitti2lcm"), "--root", d, "--seq", "0001", "--det3d", "pointrcnn", "--det2d",

@@ -35,7 +35,7 @@ static void usage(FILE *f)
 {
     fputs("usage: good-ground --points SCAN.bin (--query XY.txt | --heights OUT.f32 | --bench N)\n"
           "                   [--cell M] [--slope S] [--tol M] [--radius CELLS] [--fill PASSES]\n"
-          "                   [--area XMIN,XMAX,YMIN,YMAX (m; default -50,50,-50,50)]\n"
+          "                   [--area XMIN,XMAX,YMIN,YMAX (m: only these cells take points; default all)]\n"
           "  SCAN.bin: float32 x y z intensity per point (LiDAR frame); prints z_ground per \"x y\" line of\n"
           "  XY.txt; --heights: each point's height above the ground (float32); --bench N: ms per grid build\n",
           f);
@@ -49,21 +49,17 @@ static int release(void *ws, float *pts, int rc)
     return rc;
 }
 
-/* --area XMIN,XMAX,YMIN,YMAX: the grid's area (good_ground_config_t x_min .. y_max); 0 or 1 (an error) */
-static int parse_area(const char *v, good_ground_config_t *cfg)
+/* --area XMIN,XMAX,YMIN,YMAX: the cells that take points (good_ground_set_area); 0 or 1 (an error) */
+static int parse_area(const char *v, float area[4])
 {
-    float a[4];
     char tail;
-    if (sscanf(v, "%f,%f,%f,%f%c", &a[0], &a[1], &a[2], &a[3], &tail) != 4 || !isfinite(a[0]) || !isfinite(a[1]) ||
-        !isfinite(a[2]) || !isfinite(a[3]) || !(a[1] > a[0]) || !(a[3] > a[2])) {
-        fprintf(stderr, "good-ground: --area '%s': four finite numbers XMIN,XMAX,YMIN,YMAX with XMAX > XMIN and "
-                        "YMAX > YMIN\n", v);
+    if (sscanf(v, "%f,%f,%f,%f%c", &area[0], &area[1], &area[2], &area[3], &tail) != 4 || !isfinite(area[0]) ||
+        !isfinite(area[1]) || !isfinite(area[2]) || !isfinite(area[3]) || !(area[1] >= area[0]) ||
+        !(area[3] >= area[2])) {
+        fprintf(stderr, "good-ground: --area '%s': four finite numbers XMIN,XMAX,YMIN,YMAX with XMAX >= XMIN and "
+                        "YMAX >= YMIN\n", v);
         return 1;
     }
-    cfg->x_min = a[0];
-    cfg->x_max = a[1];
-    cfg->y_min = a[2];
-    cfg->y_max = a[3];
     return 0;
 }
 
@@ -77,6 +73,8 @@ int main(int argc, char **argv)
     size_t n, bytes, n_query = 0;
     long sz;
     int i, bench = 0;
+    float area[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    bool have_area = false;
     char line[512];
     FILE *f;
     cli_set_prog("good-ground");
@@ -101,7 +99,10 @@ int main(int argc, char **argv)
         else if (strcmp(a, "--slope") == 0) bad = cli_float(a, v, 1e-6, 100.0, &cfg.max_slope);
         else if (strcmp(a, "--tol") == 0) bad = cli_float(a, v, 0.0, 100.0, &cfg.step_tol_m);
         else if (strcmp(a, "--radius") == 0) bad = cli_u16(a, v, 1, 16, &cfg.clear_radius_cells);
-        else if (strcmp(a, "--area") == 0) bad = parse_area(v, &cfg);
+        else if (strcmp(a, "--area") == 0) {
+            bad = parse_area(v, area);
+            have_area = true;
+        }
         else bad = cli_u16(a, v, 0, 64, &cfg.fill_passes);
         if (bad != 0) return CLI_EXIT_USAGE;
     }
@@ -136,6 +137,12 @@ int main(int argc, char **argv)
     if (ws == NULL || good_ground_init(&st, &cfg, ws, bytes) < 0) {
         fprintf(stderr, "good-ground: bad configuration\n");
         return release(ws, pts, 1);
+    }
+    if (have_area && good_ground_set_area(&st, area[0], area[1], area[2], area[3]) != GOOD_OK) {
+        fprintf(stderr, "good-ground: --area %g,%g,%g,%g overlaps no cell of the grid ([%g, %g] x [%g, %g] m)\n",
+                (double)area[0], (double)area[1], (double)area[2], (double)area[3], (double)cfg.x_min,
+                (double)cfg.x_max, (double)cfg.y_min, (double)cfg.y_max);
+        return release(ws, pts, CLI_EXIT_USAGE);
     }
     if (good_ground_step(&st, pts, n, 4) < 0) {
         return release(ws, pts, 1);
