@@ -298,7 +298,7 @@ static void ground_view_area(good_fuser_t *f)
 {
     const good_fuser_config_t *cfg = f->cfg;
     const good_ground_config_t *g = &cfg->ground;
-    double r[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY}, grow;
+    double r[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL}, grow;
     uint8_t c;
     bool bounded = cfg->ground_view_margin_m >= 0.0f && f->calib.n_cameras > 0u;
     for (c = 0; bounded && c < f->calib.n_cameras; c++) {
