@@ -46,7 +46,8 @@ good_status_t good_fuser_config_default_checked(good_fuser_config_t *cfg, size_t
     cfg->enable_ground = true;
     good_ground_config_default(&cfg->ground);
     /* the grid where the cameras look: the same outputs as the whole grid on every development frame with
-     * a scan, a quarter less grid time on a 360-degree scan seen by KITTI's front camera (docs/stages/ground.md) */
+     * a scan, 15 % fewer grid instructions on a 360-degree scan seen by KITTI's front camera
+     * (docs/stages/ground.md) */
     cfg->ground_view_margin_m = 4.0f;
     good_add_config_default(&cfg->add);
     cfg->max_points = 150000u; /* a 64-beam scan is about 120k */
