@@ -44,7 +44,10 @@ typedef struct good_ground_state {
     float *z;          /**< per cell: ground height (NaN: none) */
     float *lo1, *lo2;  /**< per cell: the two lowest heights of the scan */
     uint16_t nx, ny;
-    uint16_t ax0, ax1, ay0, ay1; /**< the cells that take points: columns [ax0, ax1), rows [ay0, ay1) */
+    uint16_t ax0;      /**< the cells that take points: columns [ax0, ax1), rows [ay0, ay1) */
+    uint16_t ax1;
+    uint16_t ay0;
+    uint16_t ay1;
     uint32_t n_points_used, n_points_rejected;
 } good_ground_state_t;
 

@@ -328,30 +328,3 @@ good_status_t good_mat3_inv_d(const double A[9], double A_inv[9])
     }
     return st;
 }
-
-good_status_t good_pixel_ray(const float M[12], float u, float v, double C[3], double d[3])
-{
-    double A[9], inv[9], m[3];
-    int r;
-    GOOD_ASSERT_OR_RETURN(M != NULL && C != NULL && d != NULL, GOOD_ERR_INVAL);
-    for (r = 0; r < 3; r++) {
-        A[3 * r] = (double)M[4 * r];
-        A[3 * r + 1] = (double)M[4 * r + 1];
-        A[3 * r + 2] = (double)M[4 * r + 2];
-        m[r] = (double)M[4 * r + 3];
-    }
-    if (good_mat3_inv_d(A, inv) != GOOD_OK) {
-        return GOOD_ERR_NUMERIC;
-    }
-    for (r = 0; r < 3; r++) {
-        C[r] = -((inv[3 * r] * m[0]) + (inv[3 * r + 1] * m[1]) + (inv[3 * r + 2] * m[2]));
-        d[r] = (inv[3 * r] * (double)u) + (inv[3 * r + 1] * (double)v) + inv[3 * r + 2];
-    }
-    /* the ray must go to the front of the camera: w = M row 3 . (C + t d) grows with t */
-    if (((A[6] * d[0]) + (A[7] * d[1]) + (A[8] * d[2])) < 0.0) {
-        d[0] = -d[0];
-        d[1] = -d[1];
-        d[2] = -d[2];
-    }
-    return GOOD_OK;
-}

@@ -258,39 +258,40 @@ static bool grow_by_view(const good_camera_t *cam, const float M[12], double r[4
     /* the triangle holds the wedge out to far_m x cos(87 deg) = 5e5 m from the centre: beyond any grid (the
      * conf keys bound its area to +-1e4 m) */
     const double far_m = 1e7;
-    double C[3], d[3], h[4][2], w[2] = {0.0, 0.0}, wn;
+    double C[3];
+    double d[3];
+    double h[4][2];
+    double w[2] = {0.0, 0.0};
+    double wn;
+    bool ok = true;
     int k;
-    for (k = 0; k < 4; k++) {
+    for (k = 0; ok && (k < 4); k++) {
         double hn;
-        if (good_pixel_ray(M, u[k], v[k], C, d) != GOOD_OK) {
-            return false;
+        ok = good_pixel_ray(M, u[k], v[k], C, d) == GOOD_OK;
+        hn = ok ? sqrt((d[0] * d[0]) + (d[1] * d[1])) : 0.0;
+        /* steeper than 78 degrees, or not finite: not a wedge on the ground */
+        ok = ok && (hn > (0.2 * sqrt((hn * hn) + (d[2] * d[2]))));
+        if (ok) {
+            h[k][0] = d[0] / hn;
+            h[k][1] = d[1] / hn;
+            w[0] += h[k][0];
+            w[1] += h[k][1];
         }
-        hn = sqrt((d[0] * d[0]) + (d[1] * d[1]));
-        if (!(hn > 0.2 * sqrt((hn * hn) + (d[2] * d[2])))) { /* steeper than 78 degrees, or not finite */
-            return false;
-        }
-        h[k][0] = d[0] / hn;
-        h[k][1] = d[1] / hn;
-        w[0] += h[k][0];
-        w[1] += h[k][1];
     }
     wn = sqrt((w[0] * w[0]) + (w[1] * w[1]));
-    if (!(wn > 0.0)) {
-        return false;
+    ok = ok && (wn > 0.0);
+    for (k = 0; ok && (k < 4); k++) {
+        ok = ((h[k][0] * w[0]) + (h[k][1] * w[1])) > (0.05 * wn);
     }
-    for (k = 0; k < 4; k++) {
-        if (!(((h[k][0] * w[0]) + (h[k][1] * w[1])) > 0.05 * wn)) {
-            return false;
-        }
+    for (k = -1; ok && (k < 4); k++) {
+        const double px = (k < 0) ? C[0] : (C[0] + (far_m * h[k][0]));
+        const double py = (k < 0) ? C[1] : (C[1] + (far_m * h[k][1]));
+        r[0] = (px < r[0]) ? px : r[0];
+        r[1] = (px > r[1]) ? px : r[1];
+        r[2] = (py < r[2]) ? py : r[2];
+        r[3] = (py > r[3]) ? py : r[3];
     }
-    for (k = -1; k < 4; k++) {
-        const double px = k < 0 ? C[0] : C[0] + (far_m * h[k][0]), py = k < 0 ? C[1] : C[1] + (far_m * h[k][1]);
-        r[0] = px < r[0] ? px : r[0];
-        r[1] = px > r[1] ? px : r[1];
-        r[2] = py < r[2] ? py : r[2];
-        r[3] = py > r[3] ? py : r[3];
-    }
-    return true;
+    return ok;
 }
 
 /* The grid's area: the cameras' view grown by ground_view_margin_m and by the grid's reach (good_ground.h),
@@ -299,18 +300,19 @@ static void ground_view_area(good_fuser_t *f)
 {
     const good_fuser_config_t *cfg = f->cfg;
     const good_ground_config_t *g = &cfg->ground;
-    double r[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL}, grow;
+    double r[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    double grow;
     uint8_t c;
-    bool bounded = cfg->ground_view_margin_m >= 0.0f && f->calib.n_cameras > 0u;
-    for (c = 0; bounded && c < f->calib.n_cameras; c++) {
+    bool bounded = (cfg->ground_view_margin_m >= 0.0f) && (f->calib.n_cameras > 0u);
+    for (c = 0; bounded && (c < f->calib.n_cameras); c++) {
         bounded = grow_by_view(&f->calib.cam[c], f->M[c], r);
     }
     grow = (double)cfg->ground_view_margin_m +
            (((double)g->fill_passes + (double)g->clear_radius_cells + 1.0) * (double)g->cell_m);
-    if (!bounded || good_ground_set_area(&f->ground, (float)fmax(r[0] - grow, (double)g->x_min),
-                                         (float)fmin(r[1] + grow, (double)g->x_max),
-                                         (float)fmax(r[2] - grow, (double)g->y_min),
-                                         (float)fmin(r[3] + grow, (double)g->y_max)) != GOOD_OK) {
+    if (!bounded || (good_ground_set_area(&f->ground, (float)fmax(r[0] - grow, (double)g->x_min),
+                                          (float)fmin(r[1] + grow, (double)g->x_max),
+                                          (float)fmax(r[2] - grow, (double)g->y_min),
+                                          (float)fmin(r[3] + grow, (double)g->y_max)) != GOOD_OK)) {
         (void)good_ground_set_area(&f->ground, g->x_min, g->x_max, g->y_min, g->y_max);
     }
 }

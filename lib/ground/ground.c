@@ -90,31 +90,34 @@ static bool area_cells(float lo, float hi, float origin, float cell, uint16_t n,
 {
     const double a = floor(((double)lo - (double)origin) / (double)cell);
     const double b = floor(((double)hi - (double)origin) / (double)cell) + 1.0;
-    const double a0 = a < 0.0 ? 0.0 : a, b1 = b > (double)n ? (double)n : b;
-    if (!(b1 > a0)) {
-        return false;
+    const double a0 = (a < 0.0) ? 0.0 : a;
+    const double b1 = (b > (double)n) ? (double)n : b;
+    const bool some = b1 > a0;
+    if (some) {
+        *c0 = (uint16_t)a0;
+        *c1 = (uint16_t)b1;
     }
-    *c0 = (uint16_t)a0;
-    *c1 = (uint16_t)b1;
-    return true;
+    return some;
 }
 
 good_status_t good_ground_set_area(good_ground_state_t *st, float x0, float x1, float y0, float y1)
 {
-    const good_ground_config_t *c;
-    uint16_t ax0, ax1, ay0, ay1;
-    GOOD_ASSERT_OR_RETURN(st != NULL && st->cfg != NULL, GOOD_ERR_INVAL);
-    c = st->cfg;
-    if (!isfinite(x0) || !isfinite(x1) || !isfinite(y0) || !isfinite(y1) || x1 < x0 || y1 < y0 ||
-        !area_cells(x0, x1, c->x_min, c->cell_m, st->nx, &ax0, &ax1) ||
-        !area_cells(y0, y1, c->y_min, c->cell_m, st->ny, &ay0, &ay1)) {
-        return GOOD_ERR_INVAL;
+    good_status_t rc = GOOD_ERR_INVAL;
+    uint16_t ax0 = 0;
+    uint16_t ax1 = 0;
+    uint16_t ay0 = 0;
+    uint16_t ay1 = 0;
+    const bool finite = (isfinite(x0) != 0) && (isfinite(x1) != 0) && (isfinite(y0) != 0) && (isfinite(y1) != 0);
+    if ((st != NULL) && (st->cfg != NULL) && finite && (x1 >= x0) && (y1 >= y0) &&
+        area_cells(x0, x1, st->cfg->x_min, st->cfg->cell_m, st->nx, &ax0, &ax1) &&
+        area_cells(y0, y1, st->cfg->y_min, st->cfg->cell_m, st->ny, &ay0, &ay1)) {
+        st->ax0 = ax0;
+        st->ax1 = ax1;
+        st->ay0 = ay0;
+        st->ay1 = ay1;
+        rc = GOOD_OK;
     }
-    st->ax0 = ax0;
-    st->ax1 = ax1;
-    st->ay0 = ay0;
-    st->ay1 = ay1;
-    return GOOD_OK;
+    return rc;
 }
 
 /* The cells that hold points: columns [x0, x1), rows [y0, y1) (empty when x0 >= x1). Every later phase
