@@ -294,8 +294,9 @@ static bool grow_by_view(const good_camera_t *cam, const float M[12], double r[4
     return ok;
 }
 
-/* The grid's area: the cameras' view grown by ground_view_margin_m and by the grid's reach (good_ground.h),
- * or the whole grid (a margin < 0, no camera, or a view that is not bounded). */
+/* The grid's area: the cameras' view grown by ground_view_margin_m and by the grid's reach (good_ground.h).
+ * Called right after good_ground_init, which takes the whole grid: that stays where the margin is < 0, there
+ * is no camera, a view is not bounded, or good_ground_set_area refuses the rectangle (it then changes nothing). */
 static void ground_view_area(good_fuser_t *f)
 {
     const good_fuser_config_t *cfg = f->cfg;
@@ -309,11 +310,11 @@ static void ground_view_area(good_fuser_t *f)
     }
     grow = (double)cfg->ground_view_margin_m +
            (((double)g->fill_passes + (double)g->clear_radius_cells + 1.0) * (double)g->cell_m);
-    if (!bounded || (good_ground_set_area(&f->ground, (float)fmax(r[0] - grow, (double)g->x_min),
-                                          (float)fmin(r[1] + grow, (double)g->x_max),
-                                          (float)fmax(r[2] - grow, (double)g->y_min),
-                                          (float)fmin(r[3] + grow, (double)g->y_max)) != GOOD_OK)) {
-        (void)good_ground_set_area(&f->ground, g->x_min, g->x_max, g->y_min, g->y_max);
+    if (bounded) {
+        (void)good_ground_set_area(&f->ground, (float)fmax(r[0] - grow, (double)g->x_min),
+                                   (float)fmin(r[1] + grow, (double)g->x_max),
+                                   (float)fmax(r[2] - grow, (double)g->y_min),
+                                   (float)fmin(r[3] + grow, (double)g->y_max));
     }
 }
 
